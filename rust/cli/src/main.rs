@@ -1,0 +1,140 @@
+//! `velocurve`: scene file in, samples (JSON or CSV) or BVH out.
+//!
+//! Exit codes: 0 success, 2 bad input (one line on stderr naming the field), 1 I/O failure.
+
+use serde_json::{json, Value};
+use std::io::{Read, Write};
+use std::process::ExitCode;
+use velocurve_core::{Sample, Sampling, Scene};
+
+const HELP: &str = "velocurve: velocity interpolation along implicit curves g = q = 0
+
+USAGE:
+    velocurve sample SCENE.json [--format json|csv]   both sample sequences (velocity, linear)
+    velocurve validate SCENE.json                     check a scene; prints 'ok' or the error
+    velocurve --help                                  this text
+
+SCENE.json may be '-' to read the scene from standard input. The scene format is described in
+the README (section \"Scene file\"). Numbers are printed at full f64 precision.
+
+EXIT CODES:
+    0  success
+    1  output could not be written
+    2  bad input (including an unreadable scene file): one line on stderr names the
+       field and the problem";
+
+enum Failure {
+    Usage(String),
+    Input(String),
+    Io(String),
+}
+
+fn read_scene(path: &str) -> Result<String, Failure> {
+    let mut text = String::new();
+    let limit = velocurve_core::scene::MAX_SCENE_BYTES as u64 + 1;
+    let res = if path == "-" {
+        std::io::stdin().take(limit).read_to_string(&mut text)
+    } else {
+        std::fs::File::open(path).and_then(|f| f.take(limit).read_to_string(&mut text))
+    };
+    res.map_err(|e| match e.kind() {
+        std::io::ErrorKind::InvalidData => Failure::Input(format!("scene: {path} is not UTF-8 text")),
+        _ => Failure::Io(format!("cannot read {path}: {e}")),
+    })?;
+    Ok(text)
+}
+
+fn sample_json(s: &Sample, with_v: bool) -> Value {
+    let mut o = json!({"t": s.t, "s": s.s, "p": s.p.to_array()});
+    if with_v {
+        o["v"] = json!(s.v);
+        o["residual"] = json!(s.residual);
+    }
+    o
+}
+
+fn output_json(out: &Sampling) -> Value {
+    json!({
+        "version": 1,
+        "method": out.method.name(),
+        "length": out.length,
+        "velocity": out.velocity.iter().map(|s| sample_json(s, true)).collect::<Vec<_>>(),
+        "linear": out.linear.iter().map(|s| sample_json(s, false)).collect::<Vec<_>>(),
+        "singular_points": out.singular_points.iter().map(|p| json!({"p": p.p.to_array(), "s": p.s, "sigma": p.sigma})).collect::<Vec<_>>(),
+    })
+}
+
+fn output_csv(out: &Sampling) -> String {
+    let mut s = String::from("sequence,n,t,s,v,x,y,z,residual\n");
+    for (name, seq) in [("velocity", &out.velocity), ("linear", &out.linear)] {
+        for (n, smp) in seq.iter().enumerate() {
+            s += &format!(
+                "{name},{n},{},{},{},{},{},{},{}\n",
+                smp.t, smp.s, smp.v, smp.p.x, smp.p.y, smp.p.z, smp.residual
+            );
+        }
+    }
+    s
+}
+
+fn run(args: &[String]) -> Result<String, Failure> {
+    let cmd = args.first().map(String::as_str);
+    match cmd {
+        None | Some("--help") | Some("-h") | Some("help") => Ok(format!("{HELP}\n")),
+        Some("sample") | Some("validate") => {
+            let mut path = None;
+            let mut format = "json".to_string();
+            let mut it = args[1..].iter();
+            while let Some(a) = it.next() {
+                match a.as_str() {
+                    "--format" => {
+                        format = it
+                            .next()
+                            .cloned()
+                            .ok_or_else(|| Failure::Usage("--format needs json or csv".into()))?
+                    }
+                    f if f.starts_with("--format=") => format = f["--format=".len()..].to_string(),
+                    f if f.starts_with("--") => return Err(Failure::Usage(format!("unknown option '{f}'"))),
+                    p => {
+                        if path.replace(p.to_string()).is_some() {
+                            return Err(Failure::Usage("give exactly one SCENE.json".into()));
+                        }
+                    }
+                }
+            }
+            if format != "json" && format != "csv" {
+                return Err(Failure::Usage(format!("--format: unknown format '{format}' (use json or csv)")));
+            }
+            let path = path.ok_or_else(|| Failure::Usage("missing SCENE.json (or '-' for stdin)".into()))?;
+            let text = read_scene(&path)?;
+            let scene = Scene::from_json_str(&text).map_err(|e| Failure::Input(e.to_string()))?;
+            if cmd == Some("validate") {
+                return Ok("ok\n".into());
+            }
+            let out = scene.sample().map_err(|e| Failure::Input(e.to_string()))?;
+            if format == "csv" {
+                Ok(output_csv(&out))
+            } else {
+                Ok(format!("{}\n", output_json(&out)))
+            }
+        }
+        Some(other) => Err(Failure::Usage(format!("unknown command '{other}' (try velocurve --help)"))),
+    }
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match run(&args) {
+        Ok(text) => {
+            let mut out = std::io::stdout().lock();
+            if out.write_all(text.as_bytes()).and_then(|_| out.flush()).is_err() {
+                return ExitCode::from(1);
+            }
+            ExitCode::SUCCESS
+        }
+        Err(Failure::Usage(m)) | Err(Failure::Input(m)) | Err(Failure::Io(m)) => {
+            eprintln!("velocurve: {m}");
+            ExitCode::from(2)
+        }
+    }
+}

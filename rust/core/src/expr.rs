@@ -1,0 +1,970 @@
+//! Expressions typed by the user: `x^2 + y^2 + z^2 - r^2`.
+//!
+//! Text is parsed once into a flat tape of operations ([`Expr`]); the tape is then evaluated
+//! many times, either for its value alone ([`Expr::eval`]) or together with its exact gradient
+//! and Hessian ([`Expr::eval_jet2`]) by forward-mode automatic differentiation on second-order
+//! jets ([`Jet2`]). Constant sub-trees are folded at compile time.
+//!
+//! # Grammar
+//! ```text
+//! expr   := term (('+' | '-') term)*
+//! term   := unary (('*' | '/') unary)*
+//! unary  := ('-' | '+') unary | power
+//! power  := atom ('^' unary)?            right-associative, binds tighter than unary minus
+//! atom   := number | name | name '(' expr (',' expr)* ')' | '(' expr ')'
+//! ```
+//! Names are the variables `x y z`, the constants `pi` and `e`, parameters declared by the
+//! scene, and the functions `sin cos tan asin acos atan atan2 sinh cosh tanh exp ln log10 sqrt
+//! abs min max pow`. So `-x^2` is `-(x^2)` and `2^3^2` is `2^9`.
+//!
+//! # Why our own parser and differentiator
+//! We looked at exmex (symbolic partial derivatives) and num-dual (hyper-dual numbers). We
+//! write our own, about 500 lines, because:
+//! - errors must name the column of the offending token (`unknown function 'sinn' at column 3`),
+//!   which neither crate reports;
+//! - meshing needs a value-only path and sampling a gradient-only path on the *same* compiled
+//!   tape, evaluated without allocation: one generic evaluator over [`Scalar`] gives all three
+//!   (value, gradient, gradient + Hessian) from one tape;
+//! - num-dual pulls in nalgebra, which costs wasm size the page budget cannot afford.
+//!
+//! The derivatives are exact (to rounding): every operation applies the chain rule to second
+//! order. Tests compare them with closed forms and with finite differences.
+
+use std::fmt;
+
+/// Longest expression accepted, in characters (a guard against hostile scenes).
+pub const MAX_EXPR_LEN: usize = 2000;
+/// Deepest nesting of parentheses, unary operators and powers accepted.
+pub const MAX_DEPTH: usize = 64;
+
+/// A parse error: the message and the 1-based column of the token that caused it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExprError {
+    /// What went wrong, e.g. `unknown function 'sinn'`.
+    pub message: String,
+    /// 1-based column (in characters) where it went wrong; 0 when no column applies.
+    pub column: usize,
+}
+
+impl fmt::Display for ExprError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.column > 0 {
+            write!(f, "{} at column {}", self.message, self.column)
+        } else {
+            f.write_str(&self.message)
+        }
+    }
+}
+
+impl std::error::Error for ExprError {}
+
+/// Functions of one argument.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Func1 {
+    Sin,
+    Cos,
+    Tan,
+    Asin,
+    Acos,
+    Atan,
+    Sinh,
+    Cosh,
+    Tanh,
+    Exp,
+    Ln,
+    Log10,
+    Sqrt,
+    Abs,
+    Neg,
+}
+
+/// Functions of two arguments.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Func2 {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Pow,
+    Atan2,
+    Min,
+    Max,
+}
+
+/// One instruction of the tape. Operands are indices of earlier instructions.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Op {
+    Const(f64),
+    /// Variable 0, 1, 2 = x, y, z.
+    Var(u8),
+    /// A named parameter, by index into [`Expr::params`].
+    Param(u16),
+    /// `a ^ n` with an integer constant `n`: evaluated by `powi`, exact for negative bases.
+    PowI(u32, i32),
+    F1(Func1, u32),
+    F2(Func2, u32, u32),
+}
+
+/// A compiled expression: a tape of [`Op`]s, the result being the last one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expr {
+    ops: Vec<Op>,
+    params: Vec<f64>,
+}
+
+/// Numbers the tape can be evaluated on: `f64`, [`Jet1`] (value and gradient) and [`Jet2`]
+/// (value, gradient and Hessian).
+pub trait Scalar: Copy {
+    /// A constant (all derivatives zero).
+    fn cst(v: f64) -> Self;
+    /// The coordinate `i` (0, 1, 2) of the point `p`, with unit derivative in direction `i`.
+    fn var(i: usize, p: [f64; 3]) -> Self;
+    /// The value part.
+    fn value(&self) -> f64;
+    /// `f(a)` given `f(a)`, `f'(a)`, `f''(a)`.
+    fn chain1(a: Self, f: f64, d1: f64, d2: f64) -> Self;
+    /// `f(a, b)` given `f` and its first and second partial derivatives.
+    fn chain2(a: Self, b: Self, f: f64, d: [f64; 2], dd: [f64; 3]) -> Self;
+    /// `a + b` (cheaper than the generic chain rule).
+    fn add(a: Self, b: Self) -> Self;
+    /// `a - b`.
+    fn sub(a: Self, b: Self) -> Self;
+}
+
+impl Scalar for f64 {
+    #[inline]
+    fn cst(v: f64) -> Self {
+        v
+    }
+    #[inline]
+    fn var(i: usize, p: [f64; 3]) -> Self {
+        p[i]
+    }
+    #[inline]
+    fn value(&self) -> f64 {
+        *self
+    }
+    #[inline]
+    fn chain1(_: Self, f: f64, _: f64, _: f64) -> Self {
+        f
+    }
+    #[inline]
+    fn chain2(_: Self, _: Self, f: f64, _: [f64; 2], _: [f64; 3]) -> Self {
+        f
+    }
+    #[inline]
+    fn add(a: Self, b: Self) -> Self {
+        a + b
+    }
+    #[inline]
+    fn sub(a: Self, b: Self) -> Self {
+        a - b
+    }
+}
+
+/// A first-order jet: value `v` and gradient `g`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Jet1 {
+    pub v: f64,
+    pub g: [f64; 3],
+}
+
+impl Scalar for Jet1 {
+    #[inline]
+    fn cst(v: f64) -> Self {
+        Jet1 { v, g: [0.0; 3] }
+    }
+    #[inline]
+    fn var(i: usize, p: [f64; 3]) -> Self {
+        let mut g = [0.0; 3];
+        g[i] = 1.0;
+        Jet1 { v: p[i], g }
+    }
+    #[inline]
+    fn value(&self) -> f64 {
+        self.v
+    }
+    #[inline]
+    fn chain1(a: Self, f: f64, d1: f64, _: f64) -> Self {
+        Jet1 { v: f, g: a.g.map(|x| d1 * x) }
+    }
+    #[inline]
+    fn chain2(a: Self, b: Self, f: f64, d: [f64; 2], _: [f64; 3]) -> Self {
+        let mut g = [0.0; 3];
+        for i in 0..3 {
+            g[i] = d[0] * a.g[i] + d[1] * b.g[i];
+        }
+        Jet1 { v: f, g }
+    }
+    #[inline]
+    fn add(a: Self, b: Self) -> Self {
+        Jet1 { v: a.v + b.v, g: [a.g[0] + b.g[0], a.g[1] + b.g[1], a.g[2] + b.g[2]] }
+    }
+    #[inline]
+    fn sub(a: Self, b: Self) -> Self {
+        Jet1 { v: a.v - b.v, g: [a.g[0] - b.g[0], a.g[1] - b.g[1], a.g[2] - b.g[2]] }
+    }
+}
+
+/// A second-order jet: value `v`, gradient `g` and the Hessian's upper triangle
+/// `h = [xx, xy, xz, yy, yz, zz]`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Jet2 {
+    pub v: f64,
+    pub g: [f64; 3],
+    pub h: [f64; 6],
+}
+
+/// Index pairs of the Hessian's upper triangle, in the order of [`Jet2::h`].
+const HIDX: [(usize, usize); 6] = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)];
+
+impl Jet2 {
+    /// The full symmetric Hessian as rows.
+    pub fn hessian(&self) -> [[f64; 3]; 3] {
+        let h = &self.h;
+        [[h[0], h[1], h[2]], [h[1], h[3], h[4]], [h[2], h[4], h[5]]]
+    }
+}
+
+impl Scalar for Jet2 {
+    #[inline]
+    fn cst(v: f64) -> Self {
+        Jet2 { v, ..Default::default() }
+    }
+    #[inline]
+    fn var(i: usize, p: [f64; 3]) -> Self {
+        let mut g = [0.0; 3];
+        g[i] = 1.0;
+        Jet2 { v: p[i], g, h: [0.0; 6] }
+    }
+    #[inline]
+    fn value(&self) -> f64 {
+        self.v
+    }
+    #[inline]
+    fn chain1(a: Self, f: f64, d1: f64, d2: f64) -> Self {
+        let mut h = [0.0; 6];
+        for (k, &(i, j)) in HIDX.iter().enumerate() {
+            h[k] = d1 * a.h[k] + d2 * a.g[i] * a.g[j];
+        }
+        Jet2 { v: f, g: a.g.map(|x| d1 * x), h }
+    }
+    #[inline]
+    fn chain2(a: Self, b: Self, f: f64, d: [f64; 2], dd: [f64; 3]) -> Self {
+        let mut g = [0.0; 3];
+        for i in 0..3 {
+            g[i] = d[0] * a.g[i] + d[1] * b.g[i];
+        }
+        let mut h = [0.0; 6];
+        for (k, &(i, j)) in HIDX.iter().enumerate() {
+            h[k] = d[0] * a.h[k]
+                + d[1] * b.h[k]
+                + dd[0] * a.g[i] * a.g[j]
+                + dd[1] * (a.g[i] * b.g[j] + b.g[i] * a.g[j])
+                + dd[2] * b.g[i] * b.g[j];
+        }
+        Jet2 { v: f, g, h }
+    }
+    #[inline]
+    fn add(a: Self, b: Self) -> Self {
+        let mut r = a;
+        r.v += b.v;
+        for i in 0..3 {
+            r.g[i] += b.g[i];
+        }
+        for i in 0..6 {
+            r.h[i] += b.h[i];
+        }
+        r
+    }
+    #[inline]
+    fn sub(a: Self, b: Self) -> Self {
+        let mut r = a;
+        r.v -= b.v;
+        for i in 0..3 {
+            r.g[i] -= b.g[i];
+        }
+        for i in 0..6 {
+            r.h[i] -= b.h[i];
+        }
+        r
+    }
+}
+
+/// `f, f', f''` of a one-argument function at `a`.
+#[inline]
+fn d_func1(f: Func1, a: f64) -> (f64, f64, f64) {
+    match f {
+        Func1::Neg => (-a, -1.0, 0.0),
+        Func1::Sin => {
+            let (s, c) = a.sin_cos();
+            (s, c, -s)
+        }
+        Func1::Cos => {
+            let (s, c) = a.sin_cos();
+            (c, -s, -c)
+        }
+        Func1::Tan => {
+            let t = a.tan();
+            let d = 1.0 + t * t;
+            (t, d, 2.0 * t * d)
+        }
+        Func1::Asin => {
+            let w = 1.0 - a * a;
+            (a.asin(), 1.0 / w.sqrt(), a / (w * w.sqrt()))
+        }
+        Func1::Acos => {
+            let w = 1.0 - a * a;
+            (a.acos(), -1.0 / w.sqrt(), -a / (w * w.sqrt()))
+        }
+        Func1::Atan => {
+            let w = 1.0 + a * a;
+            (a.atan(), 1.0 / w, -2.0 * a / (w * w))
+        }
+        Func1::Sinh => (a.sinh(), a.cosh(), a.sinh()),
+        Func1::Cosh => (a.cosh(), a.sinh(), a.cosh()),
+        Func1::Tanh => {
+            let t = a.tanh();
+            let d = 1.0 - t * t;
+            (t, d, -2.0 * t * d)
+        }
+        Func1::Exp => {
+            let e = a.exp();
+            (e, e, e)
+        }
+        Func1::Ln => (a.ln(), 1.0 / a, -1.0 / (a * a)),
+        Func1::Log10 => {
+            let k = std::f64::consts::LN_10;
+            (a.log10(), 1.0 / (a * k), -1.0 / (a * a * k))
+        }
+        Func1::Sqrt => {
+            let s = a.sqrt();
+            (s, 0.5 / s, -0.25 / (s * a))
+        }
+        Func1::Abs => (a.abs(), if a < 0.0 { -1.0 } else { 1.0 }, 0.0),
+    }
+}
+
+/// `f`, `[f_a, f_b]`, `[f_aa, f_ab, f_bb]` of a two-argument function at `(a, b)`.
+#[inline]
+fn d_func2(f: Func2, a: f64, b: f64) -> (f64, [f64; 2], [f64; 3]) {
+    match f {
+        Func2::Add => (a + b, [1.0, 1.0], [0.0; 3]),
+        Func2::Sub => (a - b, [1.0, -1.0], [0.0; 3]),
+        Func2::Mul => (a * b, [b, a], [0.0, 1.0, 0.0]),
+        Func2::Div => {
+            let r = 1.0 / b;
+            let q = a * r;
+            (q, [r, -q * r], [0.0, -r * r, 2.0 * q * r * r])
+        }
+        Func2::Pow => {
+            // a^b = exp(b ln a), for a > 0 (NaN otherwise, reported by the caller).
+            let v = a.powf(b);
+            let la = a.ln();
+            let fa = b * v / a;
+            let fb = v * la;
+            let faa = b * (b - 1.0) * v / (a * a);
+            let fab = v / a * (1.0 + b * la);
+            let fbb = v * la * la;
+            (v, [fa, fb], [faa, fab, fbb])
+        }
+        Func2::Atan2 => {
+            // atan2(y = a, x = b)
+            let r2 = a * a + b * b;
+            let r4 = r2 * r2;
+            (a.atan2(b), [b / r2, -a / r2], [-2.0 * a * b / r4, (a * a - b * b) / r4, 2.0 * a * b / r4])
+        }
+        Func2::Min => {
+            if a <= b {
+                (a, [1.0, 0.0], [0.0; 3])
+            } else {
+                (b, [0.0, 1.0], [0.0; 3])
+            }
+        }
+        Func2::Max => {
+            if a >= b {
+                (a, [1.0, 0.0], [0.0; 3])
+            } else {
+                (b, [0.0, 1.0], [0.0; 3])
+            }
+        }
+    }
+}
+
+#[inline]
+fn apply1<T: Scalar>(f: Func1, a: T) -> T {
+    let (v, d1, d2) = d_func1(f, a.value());
+    T::chain1(a, v, d1, d2)
+}
+
+#[inline]
+fn apply2<T: Scalar>(f: Func2, a: T, b: T) -> T {
+    match f {
+        Func2::Add => T::add(a, b),
+        Func2::Sub => T::sub(a, b),
+        _ => {
+            let (v, d, dd) = d_func2(f, a.value(), b.value());
+            T::chain2(a, b, v, d, dd)
+        }
+    }
+}
+
+#[inline]
+fn apply_powi<T: Scalar>(a: T, n: i32) -> T {
+    let x = a.value();
+    let v = x.powi(n);
+    let nf = n as f64;
+    let d1 = if n == 0 { 0.0 } else { nf * x.powi(n - 1) };
+    let d2 = if n == 0 || n == 1 { 0.0 } else { nf * (nf - 1.0) * x.powi(n - 2) };
+    T::chain1(a, v, d1, d2)
+}
+
+impl Expr {
+    /// Parse `text`. `params` lists the parameter names the text may use, with their values.
+    pub fn parse(text: &str, params: &[(&str, f64)]) -> Result<Expr, ExprError> {
+        let chars = text.chars().count();
+        if chars > MAX_EXPR_LEN {
+            return Err(ExprError {
+                message: format!("expression is {chars} characters long, the limit is {MAX_EXPR_LEN}"),
+                column: 0,
+            });
+        }
+        let tokens = tokenize(text)?;
+        let mut p = Parser { tokens, pos: 0, ops: Vec::new(), params, depth: 0 };
+        if p.peek().kind == Tok::End {
+            return Err(ExprError { message: "empty expression".into(), column: 0 });
+        }
+        p.expr()?;
+        let t = p.peek();
+        if t.kind != Tok::End {
+            return Err(ExprError { message: format!("unexpected {}", t.kind.describe()), column: t.col });
+        }
+        let ops = p.ops;
+        Ok(Expr { ops, params: params.iter().map(|&(_, v)| v).collect() })
+    }
+
+    /// Set the value of parameter `i` (its index in the list given to [`Expr::parse`]).
+    pub fn set_param(&mut self, i: usize, value: f64) {
+        if let Some(p) = self.params.get_mut(i) {
+            *p = value;
+        }
+    }
+
+    /// Number of tape instructions (after constant folding).
+    pub fn len(&self) -> usize {
+        self.ops.len()
+    }
+
+    /// Never true for a parsed expression.
+    pub fn is_empty(&self) -> bool {
+        self.ops.is_empty()
+    }
+
+    /// Evaluate on any [`Scalar`], using `regs` as the register file (resized once, then reused).
+    pub fn eval_with<T: Scalar>(&self, p: [f64; 3], regs: &mut Vec<T>) -> T {
+        regs.clear();
+        for op in &self.ops {
+            let r = match *op {
+                Op::Const(c) => T::cst(c),
+                Op::Var(i) => T::var(i as usize, p),
+                Op::Param(i) => T::cst(self.params[i as usize]),
+                Op::PowI(a, n) => apply_powi(regs[a as usize], n),
+                Op::F1(f, a) => apply1(f, regs[a as usize]),
+                Op::F2(f, a, b) => apply2(f, regs[a as usize], regs[b as usize]),
+            };
+            regs.push(r);
+        }
+        regs[regs.len() - 1]
+    }
+
+    /// The value at `p`.
+    pub fn eval(&self, p: [f64; 3], regs: &mut Vec<f64>) -> f64 {
+        self.eval_with(p, regs)
+    }
+
+    /// Value and exact gradient at `p`.
+    pub fn eval_jet1(&self, p: [f64; 3], regs: &mut Vec<Jet1>) -> Jet1 {
+        self.eval_with(p, regs)
+    }
+
+    /// Value, exact gradient and exact Hessian at `p`.
+    pub fn eval_jet2(&self, p: [f64; 3], regs: &mut Vec<Jet2>) -> Jet2 {
+        self.eval_with(p, regs)
+    }
+
+    /// True when the expression does not depend on `x`, `y` or `z` at all.
+    pub fn is_constant(&self) -> bool {
+        !self.ops.iter().any(|o| matches!(o, Op::Var(_)))
+    }
+}
+
+// ---------------------------------------------------------------- tokenizer
+
+#[derive(Clone, Debug, PartialEq)]
+enum Tok {
+    Num(f64),
+    Name(String),
+    Sym(char),
+    End,
+}
+
+impl Tok {
+    fn describe(&self) -> String {
+        match self {
+            Tok::Num(v) => format!("number {v}"),
+            Tok::Name(n) => format!("name '{n}'"),
+            Tok::Sym(c) => format!("'{c}'"),
+            Tok::End => "end of expression".into(),
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+struct Token {
+    kind: Tok,
+    col: usize,
+}
+
+fn tokenize(text: &str) -> Result<Vec<Token>, ExprError> {
+    let chars: Vec<char> = text.chars().collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        let col = i + 1;
+        if c.is_whitespace() {
+            i += 1;
+        } else if c.is_ascii_digit() || (c == '.' && chars.get(i + 1).is_some_and(|d| d.is_ascii_digit())) {
+            let start = i;
+            while i < chars.len() && (chars[i].is_ascii_digit() || chars[i] == '.') {
+                i += 1;
+            }
+            if i < chars.len() && (chars[i] == 'e' || chars[i] == 'E') {
+                let mut j = i + 1;
+                if j < chars.len() && (chars[j] == '+' || chars[j] == '-') {
+                    j += 1;
+                }
+                if j < chars.len() && chars[j].is_ascii_digit() {
+                    while j < chars.len() && chars[j].is_ascii_digit() {
+                        j += 1;
+                    }
+                    i = j;
+                }
+            }
+            let s: String = chars[start..i].iter().collect();
+            let v: f64 = s
+                .parse()
+                .map_err(|_| ExprError { message: format!("malformed number '{s}'"), column: col })?;
+            if !v.is_finite() {
+                return Err(ExprError { message: format!("number '{s}' is too large"), column: col });
+            }
+            out.push(Token { kind: Tok::Num(v), col });
+        } else if c.is_alphabetic() || c == '_' {
+            let start = i;
+            while i < chars.len() && (chars[i].is_alphanumeric() || chars[i] == '_') {
+                i += 1;
+            }
+            out.push(Token { kind: Tok::Name(chars[start..i].iter().collect()), col });
+        } else if "+-*/^(),".contains(c) {
+            out.push(Token { kind: Tok::Sym(c), col });
+            i += 1;
+        } else {
+            return Err(ExprError { message: format!("unexpected character '{c}'"), column: col });
+        }
+    }
+    out.push(Token { kind: Tok::End, col: chars.len() + 1 });
+    Ok(out)
+}
+
+// ---------------------------------------------------------------- parser
+
+struct Parser<'a> {
+    tokens: Vec<Token>,
+    pos: usize,
+    ops: Vec<Op>,
+    params: &'a [(&'a str, f64)],
+    depth: usize,
+}
+
+/// True when `name` is one of the built-in functions.
+pub fn is_function(name: &str) -> bool {
+    lookup_func(name).is_some()
+}
+
+/// Functions by name, with their arity.
+fn lookup_func(name: &str) -> Option<(usize, Result<Func1, Func2>)> {
+    use Func1::*;
+    use Func2::*;
+    let f = match name {
+        "sin" => (1, Ok(Sin)),
+        "cos" => (1, Ok(Cos)),
+        "tan" => (1, Ok(Tan)),
+        "asin" => (1, Ok(Asin)),
+        "acos" => (1, Ok(Acos)),
+        "atan" => (1, Ok(Atan)),
+        "sinh" => (1, Ok(Sinh)),
+        "cosh" => (1, Ok(Cosh)),
+        "tanh" => (1, Ok(Tanh)),
+        "exp" => (1, Ok(Exp)),
+        "ln" => (1, Ok(Ln)),
+        "log10" => (1, Ok(Log10)),
+        "sqrt" => (1, Ok(Sqrt)),
+        "abs" => (1, Ok(Abs)),
+        "atan2" => (2, Err(Atan2)),
+        "min" => (2, Err(Min)),
+        "max" => (2, Err(Max)),
+        "pow" => (2, Err(Pow)),
+        _ => return None,
+    };
+    Some(f)
+}
+
+impl Parser<'_> {
+    fn peek(&self) -> &Token {
+        &self.tokens[self.pos]
+    }
+
+    fn next(&mut self) -> Token {
+        let t = self.tokens[self.pos].clone();
+        if self.pos + 1 < self.tokens.len() {
+            self.pos += 1;
+        }
+        t
+    }
+
+    fn is_sym(&self, c: char) -> bool {
+        self.peek().kind == Tok::Sym(c)
+    }
+
+    fn expect(&mut self, c: char) -> Result<(), ExprError> {
+        if self.is_sym(c) {
+            self.next();
+            Ok(())
+        } else {
+            Err(ExprError { message: format!("expected '{c}'"), column: self.peek().col })
+        }
+    }
+
+    fn enter(&mut self) -> Result<(), ExprError> {
+        self.depth += 1;
+        if self.depth > MAX_DEPTH {
+            return Err(ExprError {
+                message: format!("expression nests deeper than the limit of {MAX_DEPTH}"),
+                column: self.peek().col,
+            });
+        }
+        Ok(())
+    }
+
+    fn konst(&self, i: u32) -> Option<f64> {
+        match self.ops[i as usize] {
+            Op::Const(c) => Some(c),
+            _ => None,
+        }
+    }
+
+    /// Push an op, folding it to a constant when all operands are constants.
+    fn push(&mut self, op: Op) -> u32 {
+        let folded = match op {
+            Op::F1(f, a) => self.konst(a).map(|x| d_func1(f, x).0),
+            Op::F2(f, a, b) => match (self.konst(a), self.konst(b)) {
+                (Some(x), Some(y)) => Some(d_func2(f, x, y).0),
+                _ => None,
+            },
+            Op::PowI(a, n) => self.konst(a).map(|x| x.powi(n)),
+            _ => None,
+        };
+        let op = match folded {
+            Some(v) => {
+                // Folding consumed the operands only if they are the last ops; keep it simple:
+                // the dead constants stay on the tape (they cost one copy each).
+                Op::Const(v)
+            }
+            None => op,
+        };
+        self.ops.push(op);
+        (self.ops.len() - 1) as u32
+    }
+
+    fn expr(&mut self) -> Result<u32, ExprError> {
+        self.enter()?;
+        let mut a = self.term()?;
+        loop {
+            let f = if self.is_sym('+') {
+                Func2::Add
+            } else if self.is_sym('-') {
+                Func2::Sub
+            } else {
+                break;
+            };
+            self.next();
+            let b = self.term()?;
+            a = self.push(Op::F2(f, a, b));
+        }
+        self.depth -= 1;
+        Ok(a)
+    }
+
+    fn term(&mut self) -> Result<u32, ExprError> {
+        let mut a = self.unary()?;
+        loop {
+            let f = if self.is_sym('*') {
+                Func2::Mul
+            } else if self.is_sym('/') {
+                Func2::Div
+            } else {
+                break;
+            };
+            self.next();
+            let b = self.unary()?;
+            a = self.push(Op::F2(f, a, b));
+        }
+        Ok(a)
+    }
+
+    fn unary(&mut self) -> Result<u32, ExprError> {
+        self.enter()?;
+        let r = if self.is_sym('-') {
+            self.next();
+            let a = self.unary()?;
+            self.push(Op::F1(Func1::Neg, a))
+        } else if self.is_sym('+') {
+            self.next();
+            self.unary()?
+        } else {
+            self.power()?
+        };
+        self.depth -= 1;
+        Ok(r)
+    }
+
+    fn power(&mut self) -> Result<u32, ExprError> {
+        let a = self.atom()?;
+        if !self.is_sym('^') {
+            return Ok(a);
+        }
+        self.next();
+        let b = self.unary()?;
+        Ok(self.make_pow(a, b))
+    }
+
+    fn make_pow(&mut self, a: u32, b: u32) -> u32 {
+        match self.konst(b) {
+            Some(n) if n.fract() == 0.0 && n.abs() <= 1024.0 => self.push(Op::PowI(a, n as i32)),
+            _ => self.push(Op::F2(Func2::Pow, a, b)),
+        }
+    }
+
+    fn atom(&mut self) -> Result<u32, ExprError> {
+        let t = self.next();
+        match t.kind {
+            Tok::Num(v) => Ok(self.push(Op::Const(v))),
+            Tok::Sym('(') => {
+                let a = self.expr()?;
+                self.expect(')')?;
+                Ok(a)
+            }
+            Tok::Name(name) => {
+                if self.is_sym('(') {
+                    let Some((arity, f)) = lookup_func(&name) else {
+                        return Err(ExprError {
+                            message: format!("unknown function '{name}'"),
+                            column: t.col,
+                        });
+                    };
+                    self.next();
+                    let mut args = Vec::with_capacity(2);
+                    args.push(self.expr()?);
+                    while self.is_sym(',') {
+                        self.next();
+                        args.push(self.expr()?);
+                    }
+                    if args.len() != arity {
+                        return Err(ExprError {
+                            message: format!(
+                                "function '{name}' takes {arity} argument{}, got {}",
+                                if arity == 1 { "" } else { "s" },
+                                args.len()
+                            ),
+                            column: t.col,
+                        });
+                    }
+                    self.expect(')')?;
+                    Ok(match f {
+                        Ok(f1) => self.push(Op::F1(f1, args[0])),
+                        Err(Func2::Pow) => self.make_pow(args[0], args[1]),
+                        Err(f2) => self.push(Op::F2(f2, args[0], args[1])),
+                    })
+                } else {
+                    match name.as_str() {
+                        "x" => Ok(self.push(Op::Var(0))),
+                        "y" => Ok(self.push(Op::Var(1))),
+                        "z" => Ok(self.push(Op::Var(2))),
+                        "pi" => Ok(self.push(Op::Const(std::f64::consts::PI))),
+                        "e" => Ok(self.push(Op::Const(std::f64::consts::E))),
+                        _ => {
+                            if let Some(i) = self.params.iter().position(|(n, _)| *n == name) {
+                                Ok(self.push(Op::Param(i as u16)))
+                            } else if lookup_func(&name).is_some() {
+                                Err(ExprError {
+                                    message: format!("function '{name}' needs '(' after it"),
+                                    column: t.col + name.chars().count(),
+                                })
+                            } else {
+                                Err(ExprError {
+                                    message: format!(
+                                        "unknown variable '{name}' (declare it under \"params\")"
+                                    ),
+                                    column: 0,
+                                })
+                            }
+                        }
+                    }
+                }
+            }
+            Tok::End => Err(ExprError { message: "unexpected end of expression".into(), column: t.col }),
+            Tok::Sym(c) => Err(ExprError { message: format!("unexpected '{c}'"), column: t.col }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn val(s: &str, p: [f64; 3]) -> f64 {
+        Expr::parse(s, &[("r", 2.0)]).unwrap().eval(p, &mut Vec::new())
+    }
+
+    #[test]
+    fn precedence_and_associativity() {
+        assert_eq!(val("-x^2", [3.0, 0.0, 0.0]), -9.0);
+        assert_eq!(val("2^3^2", [0.0; 3]), 512.0);
+        assert_eq!(val("1 - 2 - 3", [0.0; 3]), -4.0);
+        assert_eq!(val("8 / 4 / 2", [0.0; 3]), 1.0);
+        assert_eq!(val("2 * 3 + 4 * 5", [0.0; 3]), 26.0);
+        assert_eq!(val("2^-1", [0.0; 3]), 0.5);
+        assert_eq!(val("(1 + 2) * 3", [0.0; 3]), 9.0);
+        assert!((val("r^2 + pi - pi + e - e", [0.0; 3]) - 4.0).abs() < 1e-15);
+        assert_eq!(val("1e-3 * 1000 + .5 + 2.5E1", [0.0; 3]), 26.5);
+        assert_eq!(val("atan2(y, x)", [0.0, 1.0, 0.0]), std::f64::consts::FRAC_PI_2);
+        assert_eq!(val("min(x, y) + max(x, z) + pow(2, 10)", [1.0, 2.0, 3.0]), 1024.0 + 4.0);
+    }
+
+    #[test]
+    fn error_messages_name_the_column() {
+        let e = Expr::parse("x+sinn(x)", &[]).unwrap_err();
+        assert_eq!(e.to_string(), "unknown function 'sinn' at column 3");
+        let e = Expr::parse("sin(x + (y)", &[]).unwrap_err();
+        assert_eq!(e.to_string(), "expected ')' at column 12");
+        let e = Expr::parse("x + w", &[]).unwrap_err();
+        assert_eq!(e.to_string(), "unknown variable 'w' (declare it under \"params\")");
+        assert_eq!(
+            Expr::parse("x +", &[]).unwrap_err().to_string(),
+            "unexpected end of expression at column 4"
+        );
+        assert_eq!(
+            Expr::parse("x $ y", &[]).unwrap_err().to_string(),
+            "unexpected character '$' at column 3"
+        );
+        assert_eq!(Expr::parse("   ", &[]).unwrap_err().to_string(), "empty expression");
+        assert!(Expr::parse("atan2(x)", &[]).unwrap_err().message.contains("takes 2 arguments, got 1"));
+        assert!(Expr::parse("x y", &[]).unwrap_err().to_string().contains("unexpected name 'y' at column 3"));
+    }
+
+    #[test]
+    fn limits_are_enforced() {
+        let long = "x+".repeat(1000) + "x";
+        assert!(Expr::parse(&long, &[]).unwrap_err().message.contains("limit is 2000"));
+        let deep = "(".repeat(100) + "x" + &")".repeat(100);
+        assert!(Expr::parse(&deep, &[]).unwrap_err().message.contains("deeper than the limit"));
+        let minus = "-".repeat(200) + "x";
+        assert!(Expr::parse(&minus, &[]).is_err());
+    }
+
+    /// Gradient and Hessian against central finite differences of the value, for every function.
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let cases = [
+            "x^2*y + sin(x*z) - cos(y)^3",
+            "tan(0.3*x) + asin(0.2*y) + acos(0.3*z) + atan(x*y)",
+            "sinh(x) * cosh(y) + tanh(z*x) + exp(x - y)",
+            "ln(2 + x^2) + log10(3 + y*z) + sqrt(4 + x*y*z) + abs(x - 5)",
+            "atan2(y + 0.1, x + 2) + x / (3 + y^2) + pow(1.5 + x^2, 0.7 + z)",
+            "x^-2 + y^3 * z^(1/2 + 1/2) - (x*y)^2 + max(x, 2*y) + min(z, -x)",
+            "r * x^2 + y^2 - z^2/r",
+        ];
+        let p = [0.37, -0.61, 0.83];
+        for s in cases {
+            let ex = Expr::parse(s, &[("r", 1.7)]).unwrap();
+            let j = ex.eval_jet2(p, &mut Vec::new());
+            let f = |q: [f64; 3]| ex.eval(q, &mut Vec::new());
+            assert!((j.v - f(p)).abs() < 1e-14, "{s}: value");
+            let h = 1e-5;
+            for i in 0..3 {
+                let mut a = p;
+                let mut b = p;
+                a[i] += h;
+                b[i] -= h;
+                let fd = (f(a) - f(b)) / (2.0 * h);
+                assert!(
+                    (j.g[i] - fd).abs() < 1e-8 * (1.0 + fd.abs()),
+                    "{s}: d/d{i} wanted {fd} got {}",
+                    j.g[i]
+                );
+                let j1 = ex.eval_jet1(p, &mut Vec::new());
+                assert_eq!(j1.g[i], j.g[i], "{s}: Jet1 and Jet2 gradients differ");
+            }
+            let hm = j.hessian();
+            let h = 1e-4;
+            for i in 0..3 {
+                for k in 0..3 {
+                    let mut pp = p;
+                    let mut pm = p;
+                    let mut mp = p;
+                    let mut mm = p;
+                    pp[i] += h;
+                    pp[k] += h;
+                    pm[i] += h;
+                    pm[k] -= h;
+                    mp[i] -= h;
+                    mp[k] += h;
+                    mm[i] -= h;
+                    mm[k] -= h;
+                    let fd = (f(pp) - f(pm) - f(mp) + f(mm)) / (4.0 * h * h);
+                    assert!(
+                        (hm[i][k] - fd).abs() < 1e-5 * (1.0 + fd.abs()),
+                        "{s}: d2/d{i}d{k} wanted {fd} got {}",
+                        hm[i][k]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn closed_form_derivatives() {
+        // g = x^2 + y^2 + z^2 - r^2: gradient 2p, Hessian 2I.
+        let ex = Expr::parse("x^2 + y^2 + z^2 - r^2", &[("r", 1.0)]).unwrap();
+        let j = ex.eval_jet2([0.8, 0.0, 0.6], &mut Vec::new());
+        assert!(j.v.abs() < 1e-15);
+        assert_eq!(j.g, [1.6, 0.0, 1.2]);
+        assert_eq!(j.h, [2.0, 0.0, 0.0, 2.0, 0.0, 2.0]);
+    }
+
+    #[test]
+    fn params_can_change_without_reparsing() {
+        let mut ex = Expr::parse("x - r", &[("r", 1.0)]).unwrap();
+        assert_eq!(ex.eval([3.0, 0.0, 0.0], &mut Vec::new()), 2.0);
+        ex.set_param(0, 2.5);
+        assert_eq!(ex.eval([3.0, 0.0, 0.0], &mut Vec::new()), 0.5);
+        assert!(!ex.is_constant());
+        assert!(Expr::parse("r + 1", &[("r", 1.0)]).unwrap().is_constant());
+    }
+
+    #[test]
+    fn constants_are_folded() {
+        let ex = Expr::parse("x * (2 * 3 + sin(0))", &[]).unwrap();
+        assert_eq!(ex.eval([1.0, 0.0, 0.0], &mut Vec::new()), 6.0);
+    }
+}

@@ -1,0 +1,38 @@
+//! # velocurve-core
+//!
+//! Velocity interpolation along implicit curves, after Li Dan, Lu Zheng-Ding, Xu Hai-Yin and
+//! Hu Li-An, "Research and Realization of Velocity Interpolation Algorithm along Implicit
+//! Curves" (HUST). A motion path is the intersection of two implicit surfaces g = 0 and q = 0
+//! (eq. 1); a speed profile v(t) gives the timing (eq. 6); one target point per frame is placed
+//! on the path, and an arm follows the targets by inverse kinematics.
+//!
+//! Where each equation lives:
+//! - eq. (1) the curve g = q = 0: [`curve::Curve`]; the surfaces: [`surface`], [`expr`];
+//! - eqs. (2)–(5) the frame k, c: [`curve::Frame`], [`curve::frame_from_jets`];
+//! - eq. (6) v, v̇, s: [`speed`];
+//! - eqs. (7)–(10) the velocity interpolation step: [`sampler`] (`Method::Taylor`);
+//! - the exact-timing method and the "linear" sequence: [`sampler`];
+//! - whole-curve tracing for display: [`trace`]; surface meshes: [`mesh`];
+//! - scene files: [`scene`].
+//!
+//! Everything is `f64` on glam's `DVec3`; errors are [`Error`] values with one-line messages.
+
+pub mod curve;
+pub mod error;
+pub mod expr;
+pub mod mesh;
+pub mod sampler;
+pub mod scene;
+pub mod speed;
+pub mod surface;
+pub mod trace;
+
+pub use curve::{Curve, Frame};
+pub use error::Error;
+pub use expr::{Expr, ExprError};
+pub use glam;
+pub use mesh::{Mesh, Mesher};
+pub use sampler::{Method, Sample, Sampling, SingularPoint};
+pub use scene::Scene;
+pub use speed::{Interp, Knot, SpeedProfile};
+pub use surface::Surface;

@@ -1,0 +1,620 @@
+//! Per-frame samples along the curve: the paper's velocity interpolation (eq. 10), the same
+//! step projected back onto the curve, an exact-timing method, and the "linear" (equal
+//! arc-length) comparison sequence.
+//!
+//! # Methods
+//! - [`Method::Taylor`]: eq. (10) exactly as written,
+//!   pₙ₊₁ = pₙ + vT k + ½(vT)² c + ½v̇T² k, with k (eq. 3) and c (eq. 5) at pₙ and v, v̇ at tₙ.
+//!   No correction: it drifts off the curve and off the timing, which the page shows.
+//! - [`Method::TaylorProjected`]: eq. (10), then Gauss–Newton projection onto g = q = 0.
+//!   On the curve, but the timing error of eq. (10) remains.
+//! - [`Method::Exact`] (default): sample n lies on the curve at arc length s(tₙ) = ∫₀^{tₙ} v dt
+//!   from the start, with s(t) in closed form ([`crate::speed`]).
+//!
+//! # The exact march ("plane-section quadrature")
+//! To advance a point p on the curve by arc length h along the unit travel tangent n = ±k(p):
+//! 1. Parametrise the curve near p by σ = n·(x − p), the distance along the tangent. The curve
+//!    point p(σ) solves g = 0, q = 0, n·(x − p) = σ: Newton on three equations whose Jacobian
+//!    rows ∇g, ∇q, n are well conditioned while the curve turns less than 90° from n.
+//! 2. Along the curve ds/dσ = 1/|k(p(σ))·n|, so the arc length is S(σ) = ∫₀^σ dσ'/|k·n|.
+//!    We integrate it with 6-point Gauss–Legendre, exact to ~(κh)¹² — far below rounding for
+//!    the substep lengths used.
+//! 3. Solve S(σ) = h for σ by one Newton step with a second-order correction, starting from
+//!    σ₀ = h − κ²h³/6 (the chord of a circle); the quadrature is redone only if the first guess
+//!    was far off.
+//!
+//! Substeps are limited to κh ≤ 0.3 (κ = |c| at the substep's start, eq. 5) and to a maximum
+//! length fitted to the scene; a substep whose end tangent turns by more than 45° is halved.
+//! Each substep costs one Hessian evaluation (for c) and about 7 plane solves of 3 to 4 Newton
+//! iterations on gradients. The position error per substep is at rounding level (~1e-16), so
+//! after thousands of frames it stays well under 1e-10 (see the README's Accuracy table).
+//!
+//! # Singular points
+//! Where ∇g × ∇q = 0 the tangent of eq. (3) is 0/0. Along a branch through a transversal
+//! self-crossing the cross product changes sign, so the march tracks the travel direction by
+//! continuity (the branch whose tangent continues the incoming one) and reports the crossing,
+//! located by bisection, in [`Sampling::singular_points`].
+
+use crate::curve::{fmt_num, fmt_point, Curve, SINGULAR_SIGMA};
+use crate::speed::SpeedProfile;
+use crate::Error;
+use glam::DVec3;
+
+/// How the velocity samples are made (the scene's `method` field).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Method {
+    Taylor,
+    TaylorProjected,
+    #[default]
+    Exact,
+}
+
+impl Method {
+    pub fn parse(s: &str) -> Option<Method> {
+        match s {
+            "taylor" => Some(Method::Taylor),
+            "taylor-projected" => Some(Method::TaylorProjected),
+            "exact" => Some(Method::Exact),
+            _ => None,
+        }
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Taylor => "taylor",
+            Method::TaylorProjected => "taylor-projected",
+            Method::Exact => "exact",
+        }
+    }
+}
+
+/// One sample: frame time `t`, target arc length `s` = s(t), speed `v`, its derivative `vdot`,
+/// the position `p`, the unit travel tangent `k` at `p` and its residual (see
+/// [`Curve::residual`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    pub t: f64,
+    pub s: f64,
+    pub v: f64,
+    pub vdot: f64,
+    pub p: DVec3,
+    pub k: DVec3,
+    pub residual: f64,
+}
+
+/// A singular point passed by a sequence: where σ = |∇g×∇q|/(|∇g||∇q|) vanishes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SingularPoint {
+    pub p: DVec3,
+    /// Arc length from the start where the sequence crosses it (approximate to 1e-9).
+    pub s: f64,
+    pub sigma: f64,
+}
+
+/// Everything one scene produces.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sampling {
+    pub method: Method,
+    /// s(duration): the signed arc length travelled.
+    pub length: f64,
+    pub velocity: Vec<Sample>,
+    pub linear: Vec<Sample>,
+    pub singular_points: Vec<SingularPoint>,
+}
+
+/// Frame timing of a sequence.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Timing {
+    pub fps: f64,
+    pub duration: f64,
+}
+
+impl Timing {
+    /// N = round(duration · fps); there are N + 1 samples, tₙ = n / fps.
+    pub fn frames(&self) -> usize {
+        (self.duration * self.fps).round().max(0.0) as usize
+    }
+}
+
+/// Travel state: a point on the curve and the orientation of travel relative to eq. (3)'s k.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MarchState {
+    pub p: DVec3,
+    /// Unit travel tangent (±k).
+    pub t: DVec3,
+    /// +1 when travel follows ∇g×∇q, −1 when against it.
+    pub orient: f64,
+}
+
+/// Gauss–Legendre nodes and weights on [−1, 1], 6 points.
+const GL_X: [f64; 6] = [
+    -0.932_469_514_203_152,
+    -0.661_209_386_466_264_5,
+    -0.238_619_186_083_196_9,
+    0.238_619_186_083_196_9,
+    0.661_209_386_466_264_5,
+    0.932_469_514_203_152,
+];
+const GL_W: [f64; 6] = [
+    0.171_324_492_379_170_4,
+    0.360_761_573_048_138_6,
+    0.467_913_934_572_691,
+    0.467_913_934_572_691,
+    0.360_761_573_048_138_6,
+    0.171_324_492_379_170_4,
+];
+
+/// Most substeps one call to [`Marcher::advance`] may take.
+pub const MAX_SUBSTEPS: usize = 200_000;
+
+/// Exact arc-length marching along a curve (see the module docs).
+pub struct Marcher<'a> {
+    pub curve: &'a Curve,
+    /// Longest substep, in scene units.
+    pub max_step: f64,
+    /// Singular points crossed so far.
+    pub singular: Vec<SingularPoint>,
+}
+
+impl<'a> Marcher<'a> {
+    pub fn new(curve: &'a Curve, max_step: f64) -> Marcher<'a> {
+        Marcher { curve, max_step, singular: Vec::new() }
+    }
+
+    /// Start on the curve: project `p0`, check it is regular, orient along k (or against it).
+    pub fn start(&self, p0: DVec3, reverse: bool) -> Result<MarchState, Error> {
+        let pr = self
+            .curve
+            .project(p0)
+            .map_err(|e| Error::new(e.to_string().replacen("point ", "start point ", 1)))?;
+        let f = self.curve.frame(pr.p);
+        if !(f.sigma > 1e-7) {
+            return Err(Error::new(format!(
+                "start point {} projects to {}, a singular point of g=q=0 (σ = {}): the surfaces are \
+                 tangent there, so the curve is a single point, empty, or crosses itself; move the start",
+                fmt_point(p0),
+                fmt_point(pr.p),
+                fmt_num(f.sigma)
+            )));
+        }
+        let orient = if reverse { -1.0 } else { 1.0 };
+        Ok(MarchState { p: pr.p, t: orient * f.k, orient })
+    }
+
+    /// Advance `st` by the signed arc length `ds` (negative: backwards). `s_now` is the arc
+    /// length at `st`, used to report singular points.
+    pub fn advance(&mut self, st: &mut MarchState, ds: f64, s_now: f64) -> Result<(), Error> {
+        if ds == 0.0 {
+            return Ok(());
+        }
+        if !ds.is_finite() {
+            return Err(Error::new(format!("arc-length step {ds} is not finite")));
+        }
+        let dir = ds.signum();
+        let mut remaining = ds.abs();
+        let mut done = 0.0;
+        let mut n = dir * st.t;
+        let mut h_try = f64::INFINITY;
+        for _ in 0..MAX_SUBSTEPS {
+            if remaining <= 0.0 {
+                st.t = dir * n;
+                return Ok(());
+            }
+            let frame = self.curve.frame(st.p);
+            let kappa = frame.c.length();
+            let mut h = remaining.min(self.max_step).min(h_try * 2.0);
+            if kappa > 0.0 {
+                h = h.min(0.3 / kappa);
+            }
+            let mut ok = None;
+            for _ in 0..40 {
+                if let Some((pb, kb)) = self.substep(st.p, n, frame.c, h) {
+                    if kb.dot(n).abs() >= std::f64::consts::FRAC_1_SQRT_2 {
+                        ok = Some((pb, kb));
+                        break;
+                    }
+                }
+                h *= 0.5;
+            }
+            let Some((pb, kb)) = ok else {
+                return Err(Error::new(format!(
+                    "cannot advance along the curve from {} at arc length {} (the curve ends, \
+                     turns back sharply or is singular there)",
+                    fmt_point(st.p),
+                    fmt_num(s_now + dir * done)
+                )));
+            };
+            // Orientation by continuity: travel keeps the side of the incoming tangent.
+            let raw_sign_before = st.orient * dir; // travel n = raw_sign_before · k_raw(pa)
+            let raw_sign_after = if kb.dot(n) >= 0.0 { 1.0 } else { -1.0 };
+            if raw_sign_after != raw_sign_before {
+                self.locate_crossing(st.p, n, h, raw_sign_before, s_now + dir * done, dir);
+            }
+            n = raw_sign_after * kb;
+            st.orient = raw_sign_after * dir;
+            st.p = pb;
+            remaining -= h;
+            done += h;
+            h_try = h;
+        }
+        Err(Error::new(format!("gave up after {MAX_SUBSTEPS} substeps advancing from {}", fmt_point(st.p))))
+    }
+
+    /// S(σ) = ∫₀^σ dσ'/|k·n| by Gauss–Legendre, with the plane solves seeded from `pa`.
+    fn arc(&self, pa: DVec3, n: DVec3, c: DVec3, sigma: f64) -> Option<f64> {
+        let mut sum = 0.0;
+        for (x, w) in GL_X.iter().zip(GL_W) {
+            let si = 0.5 * sigma * (1.0 + x);
+            let guess = pa + si * n + 0.5 * si * si * c;
+            let (_, k) = self.curve.solve_on_plane(guess, pa, n, si)?;
+            let kn = k.dot(n).abs();
+            if !(kn > 0.2) {
+                return None;
+            }
+            sum += w / kn;
+        }
+        Some(0.5 * sigma * sum)
+    }
+
+    /// One substep of arc length `h` from `pa` along the unit tangent `n`; `c` is the
+    /// curvature vector at `pa`. Returns the end point and the unit k (eq. 3, raw sign) there.
+    fn substep(&self, pa: DVec3, n: DVec3, c: DVec3, h: f64) -> Option<(DVec3, DVec3)> {
+        let kappa2 = c.length_squared();
+        let mut sigma = h - kappa2 * h * h * h / 6.0;
+        for _ in 0..6 {
+            let s = self.arc(pa, n, c, sigma)?;
+            let guess = pa + sigma * n + 0.5 * sigma * sigma * c;
+            let (pe, ke) = self.curve.solve_on_plane(guess, pa, n, sigma)?;
+            let kn = ke.dot(n).abs();
+            // f = dS/dσ = 1/|k·n|, f' = −(c·n)/|k·n|³ (c at the end approximated by c at pa).
+            let f = 1.0 / kn;
+            let fp = -c.dot(n) * ke.dot(n).signum() / (kn * kn * kn);
+            let r = h - s;
+            // Solve r = f δ + ½ f' δ² for the small root δ.
+            let d0 = r / f;
+            let d = d0 - 0.5 * fp * d0 * d0 / f;
+            if d.abs() <= 1e-5 * h {
+                if d == 0.0 {
+                    return Some((pe, ke));
+                }
+                let g2 = pe + d * ke * ke.dot(n).signum() * f;
+                return self.curve.solve_on_plane(g2, pa, n, sigma + d);
+            }
+            sigma += d;
+        }
+        None
+    }
+
+    /// Signed arc length from `pa` (travel tangent `n`) to a nearby curve point `pb`.
+    pub fn arc_between(&self, pa: DVec3, n: DVec3, pb: DVec3) -> f64 {
+        let sigma = n.dot(pb - pa);
+        let c = self.curve.frame(pa).c;
+        self.arc(pa, n, c, sigma).unwrap_or(sigma)
+    }
+
+    /// A crossing lies within the substep from `pa` of length `h`: bisect on the sign of
+    /// k_raw·n along the plane sections and record the point of least σ.
+    fn locate_crossing(&mut self, pa: DVec3, n: DVec3, h: f64, sign_a: f64, s_at_a: f64, dir: f64) {
+        let (mut lo, mut hi) = (0.0, h * 1.05);
+        let mut best = (pa, f64::INFINITY, 0.0);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            let guess = pa + mid * n;
+            match self.curve.solve_on_plane(guess, pa, n, mid) {
+                Some((p, k)) => {
+                    let (_, sig) = self.curve.tangent(p);
+                    if sig < best.1 {
+                        best = (p, sig, mid);
+                    }
+                    if (k.dot(n) >= 0.0) == (sign_a > 0.0) {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                None => hi = mid,
+            }
+            if hi - lo < 1e-13 {
+                break;
+            }
+        }
+        let (p, sig, at) = best;
+        if sig < 1e-3 {
+            let s = s_at_a + dir * at;
+            if !self.singular.iter().any(|q| (q.p - p).length() < 1e-6) {
+                self.singular.push(SingularPoint { p, s, sigma: sig.max(0.0) });
+            }
+        }
+    }
+}
+
+/// Everything a sampling run needs.
+pub struct SampleSpec<'a> {
+    pub curve: &'a Curve,
+    pub start: DVec3,
+    pub reverse: bool,
+    pub speed: &'a SpeedProfile,
+    pub timing: Timing,
+    pub method: Method,
+    /// Longest exact-march substep (scene units).
+    pub max_step: f64,
+}
+
+fn check_finite(n: usize, p: DVec3, what: &str) -> Result<(), Error> {
+    if p.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::new(format!("frame {n}: the {what} sample is not finite (p = {})", fmt_point(p))))
+    }
+}
+
+/// Exact samples at the given target arc lengths `s[n]` (signed, `s[0]` = 0).
+fn march_to(
+    m: &mut Marcher,
+    st0: MarchState,
+    targets: &[(f64, f64, f64, f64)],
+    what: &str,
+) -> Result<Vec<Sample>, Error> {
+    let mut st = st0;
+    let mut out = Vec::with_capacity(targets.len());
+    let mut s_prev = 0.0;
+    for (n, &(t, s, v, vdot)) in targets.iter().enumerate() {
+        m.advance(&mut st, s - s_prev, s_prev).map_err(|e| Error::new(format!("frame {n}: {e}")))?;
+        s_prev = s;
+        check_finite(n, st.p, what)?;
+        out.push(Sample { t, s, v, vdot, p: st.p, k: st.t, residual: m.curve.residual(st.p) });
+    }
+    Ok(out)
+}
+
+/// Sample the velocity sequence with `spec.method` and the linear sequence (exact, equal
+/// arc-length spacing from 0 to s(duration)).
+pub fn sample(spec: &SampleSpec) -> Result<Sampling, Error> {
+    let mut m = Marcher::new(spec.curve, spec.max_step);
+    let st0 = m.start(spec.start, spec.reverse)?;
+    let n_frames = spec.timing.frames();
+    let fps = spec.timing.fps;
+    let times: Vec<f64> = (0..=n_frames).map(|n| n as f64 / fps).collect();
+    let s0 = spec.speed.s(0.0);
+    let length = spec.speed.s(spec.timing.duration) - s0;
+
+    let vel_targets: Vec<(f64, f64, f64, f64)> = times
+        .iter()
+        .map(|&t| {
+            let e = spec.speed.eval(t);
+            (t, e.s - s0, e.v, e.vdot)
+        })
+        .collect();
+    let velocity = match spec.method {
+        Method::Exact => march_to(&mut m, st0, &vel_targets, "velocity")?,
+        Method::Taylor | Method::TaylorProjected => {
+            taylor(spec.curve, st0, &vel_targets, fps, spec.method == Method::TaylorProjected)?
+        }
+    };
+    let lin_targets: Vec<(f64, f64, f64, f64)> = times
+        .iter()
+        .enumerate()
+        .map(|(n, &t)| {
+            let s = if n_frames == 0 { 0.0 } else { length * n as f64 / n_frames as f64 };
+            let v = if spec.timing.duration > 0.0 { length / spec.timing.duration } else { 0.0 };
+            (t, s, v, 0.0)
+        })
+        .collect();
+    let linear = march_to(&mut m, st0, &lin_targets, "linear")?;
+    let mut singular_points = m.singular;
+    singular_points.sort_by(|a, b| a.s.abs().total_cmp(&b.s.abs()));
+    singular_points.dedup_by(|a, b| (a.p - b.p).length() < 1e-6);
+    Ok(Sampling { method: spec.method, length, velocity, linear, singular_points })
+}
+
+/// The paper's eq. (10), optionally followed by projection onto the curve.
+fn taylor(
+    curve: &Curve,
+    st0: MarchState,
+    targets: &[(f64, f64, f64, f64)],
+    fps: f64,
+    project: bool,
+) -> Result<Vec<Sample>, Error> {
+    let dt = 1.0 / fps;
+    let mut p = st0.p;
+    let mut d = st0.t;
+    let mut out = Vec::with_capacity(targets.len());
+    for (n, &(t, s, v, vdot)) in targets.iter().enumerate() {
+        if n > 0 {
+            let (_, _, vp, vdp) = targets[n - 1];
+            let f = curve.frame(p);
+            if !(f.sigma > SINGULAR_SIGMA) {
+                return Err(Error::new(format!(
+                    "frame {n}: eq. (10) reached a singular point at {} (σ = {}); the paper's method \
+                     cannot continue there (use method \"exact\")",
+                    fmt_point(p),
+                    fmt_num(f.sigma)
+                )));
+            }
+            // Keep the direction of travel continuous (eq. 3 fixes k only up to the order g, q).
+            let k = if f.k.dot(d) >= 0.0 { f.k } else { -f.k };
+            // eq. (10): Δp = vT k + ½(vT)² c + ½ v̇ T² k, with v, v̇ at t_{n−1}.
+            let vt = vp * dt;
+            p += vt * k + 0.5 * vt * vt * f.c + 0.5 * vdp * dt * dt * k;
+            if project {
+                p = curve.project(p).map_err(|e| Error::new(format!("frame {n}: {e}")))?.p;
+            }
+            d = k;
+            check_finite(n, p, "velocity")?;
+        }
+        out.push(Sample { t, s, v, vdot, p, k: d, residual: curve.residual(p) });
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::speed::{Interp, Knot};
+    use crate::surface::Surface;
+
+    fn curve(g: &str, q: &str) -> Curve {
+        Curve::new(Surface::parse(g, &[]).unwrap(), Surface::parse(q, &[]).unwrap())
+    }
+
+    fn ramp(v0: f64, v1: f64, d: f64) -> SpeedProfile {
+        SpeedProfile::new(Interp::Linear, vec![Knot::new(0.0, v0), Knot::new(d, v1)]).unwrap()
+    }
+
+    fn run(c: &Curve, start: DVec3, sp: &SpeedProfile, fps: f64, d: f64, m: Method) -> Sampling {
+        sample(&SampleSpec {
+            curve: c,
+            start,
+            reverse: false,
+            speed: sp,
+            timing: Timing { fps, duration: d },
+            method: m,
+            max_step: 0.5,
+        })
+        .unwrap()
+    }
+
+    /// Sphere ∩ plane: the circle of radius 0.8; k at (0.8, 0, 0.6) is (0, −1, 0), so the point
+    /// at arc length s is at angle −s/0.8.
+    #[test]
+    fn exact_on_circle_matches_closed_form() {
+        let c = curve("x^2 + y^2 + z^2 - 1", "z - 0.6");
+        for fps in [24.0, 60.0] {
+            let sp = ramp(1.0, 3.0, 10.0);
+            let out = run(&c, DVec3::new(0.8, 0.0, 0.6), &sp, fps, 10.0, Method::Exact);
+            assert_eq!(out.velocity.len(), (10.0 * fps) as usize + 1);
+            let mut worst: f64 = 0.0;
+            for smp in &out.velocity {
+                let th = -smp.s / 0.8;
+                let truth = DVec3::new(0.8 * th.cos(), 0.8 * th.sin(), 0.6);
+                worst = worst.max((smp.p - truth).length());
+                assert!(smp.residual <= 1e-12, "residual {}", smp.residual);
+            }
+            assert!(worst < 1e-10, "fps {fps}: max position error wanted < 1e-10, got {worst:e}");
+            assert!((out.length - 20.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn linear_samples_are_equally_spaced_on_the_circle() {
+        let c = curve("x^2 + y^2 + z^2 - 1", "z - 0.6");
+        let sp = ramp(0.5, 1.5, 2.0);
+        let out = run(&c, DVec3::new(0.8, 0.0, 0.6), &sp, 24.0, 2.0, Method::Taylor);
+        assert_eq!(out.linear.len(), 49);
+        let chord = |a: DVec3, b: DVec3| (a - b).length();
+        let d0 = chord(out.linear[0].p, out.linear[1].p);
+        for w in out.linear.windows(2) {
+            assert!((chord(w[0].p, w[1].p) - d0).abs() < 1e-12);
+        }
+        // Equal arc lengths 2/48 each: chord = 2 r sin(Δs / 2r).
+        let ds: f64 = 2.0 / 48.0;
+        assert!((d0 - 2.0 * 0.8 * (ds / 1.6).sin()).abs() < 1e-13);
+    }
+
+    /// Cylinder ∩ helicoid: the helix (cos u, sin u, c u), arc length s = u·sqrt(1 + c²).
+    #[test]
+    fn exact_on_helix_matches_closed_form() {
+        let c = curve("x^2 + y^2 - 1", "x*sin(z/0.3) - y*cos(z/0.3)");
+        let sp = ramp(0.5, 2.0, 6.0);
+        let out = run(&c, DVec3::new(1.0, 0.0, 0.0), &sp, 24.0, 6.0, Method::Exact);
+        let f = c.frame(DVec3::new(1.0, 0.0, 0.0));
+        let sign = f.k.z.signum(); // travel direction along u
+        let mut worst: f64 = 0.0;
+        for smp in &out.velocity {
+            let u = sign * smp.s / (1.0f64 + 0.09).sqrt();
+            let truth = DVec3::new(u.cos(), u.sin(), 0.3 * u);
+            worst = worst.max((smp.p - truth).length());
+        }
+        assert!(worst < 1e-10, "max position error wanted < 1e-10, got {worst:e}");
+    }
+
+    /// One eq. (10) step by hand on the circle from (0.8, 0, 0.6): k = (0, −1, 0),
+    /// c = (−1.25, 0, 0), v(0) = 0.5, v̇ = 0.5, T = 1/24.
+    #[test]
+    fn taylor_step_matches_hand_computation() {
+        let c = curve("x^2 + y^2 + z^2 - 1", "z - 0.6");
+        let sp = ramp(0.5, 1.5, 2.0);
+        let out = run(&c, DVec3::new(0.8, 0.0, 0.6), &sp, 24.0, 2.0, Method::Taylor);
+        let t = 1.0 / 24.0;
+        let (v, a) = (0.5, 0.5);
+        let k = DVec3::new(0.0, -1.0, 0.0);
+        let cv = DVec3::new(-1.25, 0.0, 0.0);
+        let want = DVec3::new(0.8, 0.0, 0.6) + v * t * k + 0.5 * (v * t) * (v * t) * cv + 0.5 * a * t * t * k;
+        assert!((out.velocity[1].p - want).length() < 1e-15, "wanted {want}, got {}", out.velocity[1].p);
+        // It drifts: after 2 s the point is off the circle by more than 1e-6.
+        assert!(out.velocity.last().unwrap().residual > 1e-6);
+    }
+
+    /// Two cylinders x²+y²=1, x²+z²=1 meet in two ellipses (y = z and y = −z) crossing at
+    /// (±1, 0, 0), where σ = 0. The march stays on the incoming branch and reports both.
+    #[test]
+    fn crossing_continues_on_the_incoming_branch() {
+        let c = curve("x^2 + y^2 - 1", "x^2 + z^2 - 1");
+        let sp = ramp(1.0, 1.0, 9.0);
+        let r2 = std::f64::consts::FRAC_1_SQRT_2;
+        let out = run(&c, DVec3::new(0.0, r2, r2), &sp, 24.0, 9.0, Method::Exact);
+        for smp in out.velocity.iter().chain(&out.linear) {
+            assert!((smp.p.y - smp.p.z).abs() < 1e-9, "left the branch y = z at {}", smp.p);
+            assert!(smp.residual < 1e-12);
+        }
+        assert!(out.singular_points.len() >= 2, "{:?}", out.singular_points);
+        for sp in &out.singular_points {
+            assert!((sp.p.x.abs() - 1.0).abs() < 1e-6 && sp.p.y.abs() < 1e-6, "{:?}", sp);
+        }
+    }
+
+    #[test]
+    fn negative_speed_moves_backwards_and_reverse_flips() {
+        let c = curve("x^2 + y^2 + z^2 - 1", "z - 0.6");
+        let sp = SpeedProfile::new(Interp::Linear, vec![Knot::new(0.0, 1.0), Knot::new(2.0, -1.0)]).unwrap();
+        let out = run(&c, DVec3::new(0.8, 0.0, 0.6), &sp, 24.0, 2.0, Method::Exact);
+        // s(2) = 0: back at the start.
+        assert!((out.velocity.last().unwrap().p - DVec3::new(0.8, 0.0, 0.6)).length() < 1e-12);
+        let sp = ramp(1.0, 1.0, 1.0);
+        let mut spec = SampleSpec {
+            curve: &c,
+            start: DVec3::new(0.8, 0.0, 0.6),
+            reverse: true,
+            speed: &sp,
+            timing: Timing { fps: 24.0, duration: 1.0 },
+            method: Method::Exact,
+            max_step: 0.5,
+        };
+        let rev = sample(&spec).unwrap();
+        spec.reverse = false;
+        let fwd = sample(&spec).unwrap();
+        let (a, b) = (rev.velocity.last().unwrap().p, fwd.velocity.last().unwrap().p);
+        assert!((a.y + b.y).abs() < 1e-12 && (a.x - b.x).abs() < 1e-12);
+    }
+
+    #[test]
+    fn tangent_surfaces_give_a_clear_error() {
+        // Sphere touching the plane z = 1 at a single point.
+        let c = curve("x^2 + y^2 + z^2 - 1", "z - 1");
+        let sp = ramp(1.0, 1.0, 1.0);
+        let e = sample(&SampleSpec {
+            curve: &c,
+            start: DVec3::new(0.0, 0.0, 1.0),
+            reverse: false,
+            speed: &sp,
+            timing: Timing { fps: 24.0, duration: 1.0 },
+            method: Method::Exact,
+            max_step: 0.5,
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("singular point of g=q=0"), "{e}");
+        let c = curve("x^2 + y^2 + z^2 - 1", "z - 0.6");
+        let e = sample(&SampleSpec {
+            curve: &c,
+            start: DVec3::new(0.0, 0.0, 0.6),
+            reverse: false,
+            speed: &sp,
+            timing: Timing { fps: 24.0, duration: 1.0 },
+            method: Method::Exact,
+            max_step: 0.5,
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(e.starts_with("start point (0, 0, 0.6) is not near the curve g=q=0: residual"), "{e}");
+    }
+}

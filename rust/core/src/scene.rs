@@ -1,0 +1,529 @@
+//! The scene file: one JSON format for the CLI, the page's import/export and share links.
+//!
+//! ```json
+//! {"version": 1,
+//!  "surfaces": {"g": "x^2 + y^2 + z^2 - r^2", "q": "z - 0.6"},
+//!  "params": {"r": 1},
+//!  "start": [0.8, 0, 0.6], "reverse": false,
+//!  "speed": {"interp": "linear", "knots": [[0, 0.5], [2, 1.5]]},
+//!  "fps": 24, "duration": 2, "method": "exact",
+//!  "bounds": [[-1.5, -1.5, -1.5], [1.5, 1.5, 1.5]]}
+//! ```
+//! Only `surfaces`, `start` and `speed` are required. Defaults: `version` 1, `params` none,
+//! `reverse` false, `fps` 24, `duration` the last knot's time, `method` "exact", `resolution`
+//! (mesh cells per axis) 48, `bounds` the cube [−h, h]³ with h = 1.5·max(1, |start|∞), and `arm`
+//! placed automatically (see [`crate::ik::ArmConfig::auto`]). Any other key is an error naming
+//! it, so typos are caught. Every error is one line that starts with the field's path.
+
+use crate::curve::Curve;
+use crate::expr::MAX_EXPR_LEN;
+use crate::mesh::MAX_RESOLUTION;
+use crate::sampler::{sample, Method, SampleSpec, Sampling, Timing};
+use crate::speed::{Interp, Knot, SpeedProfile, MAX_KNOTS};
+use crate::surface::Surface;
+use crate::Error;
+use glam::DVec3;
+use serde_json::{json, Map, Value};
+
+/// Largest scene text accepted, in bytes.
+pub const MAX_SCENE_BYTES: usize = 1 << 20;
+/// Most named parameters.
+pub const MAX_PARAMS: usize = 64;
+/// Most frames per sequence (N).
+pub const MAX_FRAMES: usize = 100_000;
+/// Default mesh resolution.
+pub const DEFAULT_RESOLUTION: u32 = 48;
+
+/// A validated scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    pub g: String,
+    pub q: String,
+    pub params: Vec<(String, f64)>,
+    pub start: DVec3,
+    pub reverse: bool,
+    pub speed: SpeedProfile,
+    pub fps: f64,
+    pub duration: f64,
+    pub method: Method,
+    pub bounds: [DVec3; 2],
+    pub resolution: u32,
+}
+
+fn type_name(v: &Value) -> &'static str {
+    match v {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object",
+    }
+}
+
+fn short(v: &Value) -> String {
+    let s = v.to_string();
+    if s.chars().count() > 40 {
+        format!("{}…", s.chars().take(40).collect::<String>())
+    } else {
+        s
+    }
+}
+
+fn number(v: &Value, field: &str) -> Result<f64, Error> {
+    match v.as_f64() {
+        Some(x) if x.is_finite() => Ok(x),
+        _ => Err(Error::at(field, format!("expected a number, got {}", short(v)))),
+    }
+}
+
+fn vec3(v: &Value, field: &str) -> Result<DVec3, Error> {
+    let a = v.as_array().filter(|a| a.len() == 3);
+    let Some(a) = a else {
+        return Err(Error::at(field, format!("expected [x, y, z], got {}", short(v))));
+    };
+    Ok(DVec3::new(number(&a[0], field)?, number(&a[1], field)?, number(&a[2], field)?))
+}
+
+fn object<'a>(v: &'a Value, field: &str) -> Result<&'a Map<String, Value>, Error> {
+    v.as_object().ok_or_else(|| Error::at(field, format!("expected an object, got {}", type_name(v))))
+}
+
+fn check_keys(m: &Map<String, Value>, field: &str, allowed: &[&str]) -> Result<(), Error> {
+    for k in m.keys() {
+        if !allowed.contains(&k.as_str()) {
+            let mut msg = format!("unknown key '{}'", k.chars().take(40).collect::<String>());
+            if let Some(best) = allowed.iter().find(|a| close(a, k)) {
+                msg += &format!(" (did you mean '{best}'?)");
+            }
+            return Err(Error::at(field, msg));
+        }
+    }
+    Ok(())
+}
+
+/// Edit distance ≤ 2 between short keys, for "did you mean" hints.
+fn close(a: &str, b: &str) -> bool {
+    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+    if a.len().abs_diff(b.len()) > 2 || b.len() > 40 {
+        return false;
+    }
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for i in 1..=a.len() {
+        let mut cur = vec![i; b.len() + 1];
+        for j in 1..=b.len() {
+            let sub = prev[j - 1] + usize::from(a[i - 1] != b[j - 1]);
+            cur[j] = sub.min(prev[j] + 1).min(cur[j - 1] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()] <= 2
+}
+
+fn expr_text(v: Option<&Value>, field: &str) -> Result<String, Error> {
+    match v {
+        None => Err(Error::at(field, "missing (an expression in x, y, z is required)")),
+        Some(Value::String(s)) => {
+            if s.chars().count() > MAX_EXPR_LEN {
+                return Err(Error::at(
+                    field,
+                    format!(
+                        "expression is {} characters long, the limit is {MAX_EXPR_LEN}",
+                        s.chars().count()
+                    ),
+                ));
+            }
+            Ok(s.clone())
+        }
+        Some(v) => Err(Error::at(field, format!("expected a string, got {}", type_name(v)))),
+    }
+}
+
+impl Scene {
+    /// Parse and validate scene text (JSON).
+    pub fn from_json_str(text: &str) -> Result<Scene, Error> {
+        if text.len() > MAX_SCENE_BYTES {
+            return Err(Error::at(
+                "scene",
+                format!("file is {} bytes, the limit is {MAX_SCENE_BYTES}", text.len()),
+            ));
+        }
+        let v: Value =
+            serde_json::from_str(text).map_err(|e| Error::at("scene", format!("invalid JSON: {e}")))?;
+        Scene::from_value(&v)
+    }
+
+    /// Validate a parsed JSON value. Also compiles both expressions, so that an error in them
+    /// is reported here.
+    pub fn from_value(v: &Value) -> Result<Scene, Error> {
+        let m = object(v, "scene")?;
+        check_keys(
+            m,
+            "scene",
+            &[
+                "version",
+                "surfaces",
+                "params",
+                "start",
+                "reverse",
+                "speed",
+                "fps",
+                "duration",
+                "method",
+                "bounds",
+                "resolution",
+                "arm",
+            ],
+        )?;
+        if let Some(ver) = m.get("version") {
+            if ver.as_f64() != Some(1.0) {
+                return Err(Error::at("version", format!("only version 1 is supported, got {}", short(ver))));
+            }
+        }
+        let surfaces =
+            object(m.get("surfaces").ok_or_else(|| Error::at("surfaces", "missing"))?, "surfaces")?;
+        check_keys(surfaces, "surfaces", &["g", "q"])?;
+        let g = expr_text(surfaces.get("g"), "surfaces.g")?;
+        let q = expr_text(surfaces.get("q"), "surfaces.q")?;
+
+        let mut params = Vec::new();
+        if let Some(pv) = m.get("params") {
+            let pm = object(pv, "params")?;
+            if pm.len() > MAX_PARAMS {
+                return Err(Error::at(
+                    "params",
+                    format!("{} parameters, the limit is {MAX_PARAMS}", pm.len()),
+                ));
+            }
+            for (name, val) in pm {
+                let field = format!("params.{}", name.chars().take(40).collect::<String>());
+                let valid = name.chars().next().is_some_and(|c| c.is_alphabetic() || c == '_')
+                    && name.chars().all(|c| c.is_alphanumeric() || c == '_')
+                    && name.chars().count() <= 32;
+                if !valid {
+                    return Err(Error::at(
+                        &field,
+                        "a parameter name is a letter then letters, digits or '_'",
+                    ));
+                }
+                if ["x", "y", "z", "pi", "e"].contains(&name.as_str()) || crate::expr::is_function(name) {
+                    return Err(Error::at(&field, format!("'{name}' is reserved and cannot be a parameter")));
+                }
+                params.push((name.clone(), number(val, &field)?));
+            }
+        }
+
+        let start = vec3(m.get("start").ok_or_else(|| Error::at("start", "missing"))?, "start")?;
+        let reverse = match m.get("reverse") {
+            None => false,
+            Some(Value::Bool(b)) => *b,
+            Some(v) => return Err(Error::at("reverse", format!("expected true or false, got {}", short(v)))),
+        };
+
+        let speed = parse_speed(m.get("speed").ok_or_else(|| Error::at("speed", "missing"))?)?;
+
+        let fps = match m.get("fps") {
+            None => 24.0,
+            Some(v) => {
+                let f = number(v, "fps")?;
+                if !(f > 0.0 && f <= 1000.0) {
+                    return Err(Error::at("fps", format!("must be in (0, 1000], got {}", short(v))));
+                }
+                f
+            }
+        };
+        let duration = match m.get("duration") {
+            None => {
+                let d = speed.t_range().1;
+                if !(d > 0.0) {
+                    return Err(Error::at(
+                        "duration",
+                        "missing, and the last knot's time is not positive; give a duration",
+                    ));
+                }
+                d
+            }
+            Some(v) => {
+                let d = number(v, "duration")?;
+                if !(d > 0.0) {
+                    return Err(Error::at("duration", format!("must be positive, got {}", short(v))));
+                }
+                d
+            }
+        };
+        let frames = (duration * fps).round();
+        if frames > MAX_FRAMES as f64 {
+            return Err(Error::at(
+                "duration",
+                format!("{duration} s at {fps} fps is {frames} frames, the limit is {MAX_FRAMES}"),
+            ));
+        }
+        let method = match m.get("method") {
+            None => Method::Exact,
+            Some(Value::String(s)) => Method::parse(s).ok_or_else(|| {
+                Error::at("method", format!("unknown method '{s}' (use exact, taylor or taylor-projected)"))
+            })?,
+            Some(v) => return Err(Error::at("method", format!("expected a string, got {}", type_name(v)))),
+        };
+        let bounds = match m.get("bounds") {
+            None => {
+                let h = 1.5 * start.abs().max_element().max(1.0);
+                [DVec3::splat(-h), DVec3::splat(h)]
+            }
+            Some(v) => {
+                let a = v.as_array().filter(|a| a.len() == 2).ok_or_else(|| {
+                    Error::at(
+                        "bounds",
+                        format!("expected [[xmin, ymin, zmin], [xmax, ymax, zmax]], got {}", short(v)),
+                    )
+                })?;
+                let lo = vec3(&a[0], "bounds[0]")?;
+                let hi = vec3(&a[1], "bounds[1]")?;
+                if !(lo.cmplt(hi).all()) {
+                    return Err(Error::at("bounds", "each minimum must be less than its maximum"));
+                }
+                if (hi - lo).max_element() > 1e6 {
+                    return Err(Error::at("bounds", "the box is larger than 1e6 units"));
+                }
+                [lo, hi]
+            }
+        };
+        let resolution = match m.get("resolution") {
+            None => DEFAULT_RESOLUTION,
+            Some(v) => match v.as_u64() {
+                Some(r) if (2..=MAX_RESOLUTION as u64).contains(&r) => r as u32,
+                _ => {
+                    return Err(Error::at(
+                        "resolution",
+                        format!("must be an integer from 2 to {MAX_RESOLUTION}, got {}", short(v)),
+                    ))
+                }
+            },
+        };
+        let scene = Scene { g, q, params, start, reverse, speed, fps, duration, method, bounds, resolution };
+        scene.curve()?; // report expression errors now
+        Ok(scene)
+    }
+
+    /// The normalised JSON form (every key present); `from_value(to_json())` round-trips.
+    pub fn to_json(&self) -> Value {
+        let params: Map<String, Value> = self.params.iter().map(|(k, v)| (k.clone(), json!(v))).collect();
+        let knots: Vec<Value> = self
+            .speed
+            .knots()
+            .iter()
+            .map(|k| match self.speed.interp() {
+                Interp::KochanekBartels => json!([k.t, k.v, k.tension, k.continuity, k.bias]),
+                _ => json!([k.t, k.v]),
+            })
+            .collect();
+        json!({
+            "version": 1,
+            "surfaces": {"g": self.g, "q": self.q},
+            "params": params,
+            "start": self.start.to_array(),
+            "reverse": self.reverse,
+            "speed": {"interp": self.speed.interp().name(), "knots": knots},
+            "fps": self.fps,
+            "duration": self.duration,
+            "method": self.method.name(),
+            "bounds": [self.bounds[0].to_array(), self.bounds[1].to_array()],
+            "resolution": self.resolution,
+        })
+    }
+
+    fn param_refs(&self) -> Vec<(&str, f64)> {
+        self.params.iter().map(|(n, v)| (n.as_str(), *v)).collect()
+    }
+
+    /// Compile g and q into the curve g = q = 0 (eq. 1).
+    pub fn curve(&self) -> Result<Curve, Error> {
+        let p = self.param_refs();
+        let g = Surface::parse(&self.g, &p).map_err(|e| Error::at("surfaces.g", e))?;
+        let q = Surface::parse(&self.q, &p).map_err(|e| Error::at("surfaces.q", e))?;
+        if g.expr().is_constant() {
+            return Err(Error::at("surfaces.g", "does not depend on x, y or z"));
+        }
+        if q.expr().is_constant() {
+            return Err(Error::at("surfaces.q", "does not depend on x, y or z"));
+        }
+        Ok(Curve::new(g, q))
+    }
+
+    /// Longest exact-march substep: a tenth of the box diagonal.
+    pub fn max_step(&self) -> f64 {
+        0.1 * (self.bounds[1] - self.bounds[0]).length()
+    }
+
+    pub fn timing(&self) -> Timing {
+        Timing { fps: self.fps, duration: self.duration }
+    }
+
+    /// Both sample sequences for this scene.
+    pub fn sample(&self) -> Result<Sampling, Error> {
+        let curve = self.curve()?;
+        self.sample_with(&curve, self.method)
+    }
+
+    /// Both sample sequences, on an already compiled curve and with a chosen method.
+    pub fn sample_with(&self, curve: &Curve, method: Method) -> Result<Sampling, Error> {
+        sample(&SampleSpec {
+            curve,
+            start: self.start,
+            reverse: self.reverse,
+            speed: &self.speed,
+            timing: self.timing(),
+            method,
+            max_step: self.max_step(),
+        })
+    }
+}
+
+fn parse_speed(v: &Value) -> Result<SpeedProfile, Error> {
+    let m = object(v, "speed")?;
+    check_keys(m, "speed", &["interp", "knots"])?;
+    let interp = match m.get("interp") {
+        None => Interp::Linear,
+        Some(Value::String(s)) => Interp::parse(s).ok_or_else(|| {
+            Error::at(
+                "speed.interp",
+                format!("unknown interp '{s}' (use linear, catmull-rom or kochanek-bartels)"),
+            )
+        })?,
+        Some(v) => return Err(Error::at("speed.interp", format!("expected a string, got {}", type_name(v)))),
+    };
+    let kv = m.get("knots").ok_or_else(|| Error::at("speed.knots", "missing"))?;
+    let ka = kv.as_array().ok_or_else(|| {
+        Error::at("speed.knots", format!("expected an array of [t, v], got {}", type_name(kv)))
+    })?;
+    if ka.len() > MAX_KNOTS {
+        return Err(Error::at("speed.knots", format!("{} knots, the limit is {MAX_KNOTS}", ka.len())));
+    }
+    let mut knots = Vec::with_capacity(ka.len());
+    for (i, k) in ka.iter().enumerate() {
+        let field = format!("speed.knots[{i}]");
+        let arr =
+            k.as_array().ok_or_else(|| Error::at(&field, format!("expected [t, v], got {}", short(k))))?;
+        let want = if interp == Interp::KochanekBartels { "2 or 5" } else { "2" };
+        let ok_len = arr.len() == 2 || (interp == Interp::KochanekBartels && arr.len() == 5);
+        if !ok_len {
+            let form = if interp == Interp::KochanekBartels {
+                "[t, v] or [t, v, tension, continuity, bias]"
+            } else {
+                "[t, v]"
+            };
+            return Err(Error::at(&field, format!("expected {want} numbers {form}, got {}", short(k))));
+        }
+        let nums: Vec<f64> = arr.iter().map(|x| number(x, &field)).collect::<Result<_, _>>()?;
+        let mut knot = Knot::new(nums[0], nums[1]);
+        if nums.len() == 5 {
+            knot.tension = nums[2];
+            knot.continuity = nums[3];
+            knot.bias = nums[4];
+        }
+        knots.push(knot);
+    }
+    SpeedProfile::new(interp, knots).map_err(|e| Error::at("speed.knots", e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const EXAMPLE: &str = r#"{"version": 1,
+ "surfaces": {"g": "x^2 + y^2 + z^2 - r^2", "q": "z - 0.6"},
+ "params": {"r": 1},
+ "start": [0.8, 0, 0.6], "reverse": false,
+ "speed": {"interp": "linear", "knots": [[0, 0.5], [2, 1.5]]},
+ "fps": 24, "duration": 2, "method": "exact",
+ "bounds": [[-1.5, -1.5, -1.5], [1.5, 1.5, 1.5]]}"#;
+
+    #[test]
+    fn example_parses_and_round_trips() {
+        let s = Scene::from_json_str(EXAMPLE).unwrap();
+        assert_eq!(s.fps, 24.0);
+        assert_eq!(s.params, vec![("r".to_string(), 1.0)]);
+        let again = Scene::from_value(&s.to_json()).unwrap();
+        assert_eq!(s, again);
+    }
+
+    #[test]
+    fn defaults() {
+        let s = Scene::from_json_str(
+            r#"{"surfaces": {"g": "x^2+y^2+z^2-1", "q": "z-0.6"}, "start": [0.8, 0, 0.6],
+                "speed": {"knots": [[0, 1], [3, 1]]}}"#,
+        )
+        .unwrap();
+        assert_eq!((s.fps, s.duration, s.method, s.resolution), (24.0, 3.0, Method::Exact, 48));
+        assert_eq!(s.bounds, [DVec3::splat(-1.5), DVec3::splat(1.5)]);
+        assert!(!s.reverse);
+    }
+
+    fn err(text: &str) -> String {
+        Scene::from_json_str(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn errors_name_the_field() {
+        let base = |extra: &str| {
+            format!(
+                r#"{{"surfaces": {{"g": "x^2+y^2+z^2-1", "q": "z-0.6"}}, "start": [0.8, 0, 0.6],
+                "speed": {{"knots": [[0, 1], [3, 1]]}}{extra}}}"#
+            )
+        };
+        assert_eq!(err(&base(r#", "fsp": 24"#)), "scene: unknown key 'fsp' (did you mean 'fps'?)");
+        assert_eq!(err(&base(r#", "fps": -1"#)), "fps: must be in (0, 1000], got -1");
+        assert_eq!(
+            err(&base(r#", "method": "rk4""#)),
+            "method: unknown method 'rk4' (use exact, taylor or taylor-projected)"
+        );
+        assert_eq!(
+            err(&base(r#", "duration": 2000, "fps": 100"#)),
+            "duration: 2000 s at 100 fps is 200000 frames, the limit is 100000"
+        );
+        assert_eq!(
+            err(&base(r#", "resolution": 300"#)),
+            "resolution: must be an integer from 2 to 256, got 300"
+        );
+        assert_eq!(
+            err(&base(r#", "params": {"x": 1}"#)),
+            "params.x: 'x' is reserved and cannot be a parameter"
+        );
+        assert_eq!(
+            err(&base(r#", "bounds": [[0,0,0],[1,-1,1]]"#)),
+            "bounds: each minimum must be less than its maximum"
+        );
+        assert_eq!(
+            err(
+                r#"{"surfaces": {"g": "x+sinn(x)", "q": "z"}, "start": [0,0,0], "speed": {"knots": [[0,1],[1,1]]}}"#
+            ),
+            "surfaces.g: unknown function 'sinn' at column 3"
+        );
+        assert_eq!(
+            err(
+                r#"{"surfaces": {"g": "x", "q": "sin(x + (y)"}, "start": [0,0,0], "speed": {"knots": [[0,1],[1,1]]}}"#
+            ),
+            "surfaces.q: expected ')' at column 12"
+        );
+        assert_eq!(
+            err(
+                r#"{"surfaces": {"g": "x + w", "q": "z"}, "start": [0,0,0], "speed": {"knots": [[0,1],[1,1]]}}"#
+            ),
+            "surfaces.g: unknown variable 'w' (declare it under \"params\")"
+        );
+        assert_eq!(
+            err(r#"{"surfaces": {"g": "x", "q": "z"}, "speed": {"knots": [[0,1]]}}"#),
+            "start: missing"
+        );
+        assert_eq!(
+            err(r#"{"surfaces": {"g": "x", "q": "z"}, "start": [0, 0], "speed": {"knots": [[0,1],[1,1]]}}"#),
+            "start: expected [x, y, z], got [0,0]"
+        );
+        assert_eq!(
+            err(r#"{"surfaces": {"g": "x", "q": "z"}, "start": [0,0,0], "speed": {"knots": [[0,1],[1]]}}"#),
+            "speed.knots[1]: expected 2 numbers [t, v], got [1]"
+        );
+        assert!(err("{").starts_with("scene: invalid JSON: "));
+        assert_eq!(err("[]"), "scene: expected an object, got an array");
+    }
+}

@@ -1,0 +1,195 @@
+//! wasm-bindgen layer over `velocurve-core`: one handle, [`Velocurve`], that owns a scene and
+//! everything computed from it, and hands results to JavaScript as flat typed arrays
+//! (copies; the handle keeps nothing borrowed). Errors become `JsError` with the core's
+//! one-line message. Call `free()` when the handle is no longer needed.
+
+use js_sys::{Float32Array, Float64Array, Uint32Array};
+use velocurve_core::curve::Curve;
+use velocurve_core::sampler::{Method, Sample, Sampling};
+use velocurve_core::trace::{trace_all, trace_component, Polyline};
+use velocurve_core::{Mesh, Mesher, Scene};
+use wasm_bindgen::prelude::*;
+
+/// Chord tolerance of the displayed curve, relative to the scene box diagonal.
+const TRACE_TOL: f64 = 2e-5;
+
+/// A scene and its samples, meshes and traced curve.
+#[wasm_bindgen]
+pub struct Velocurve {
+    scene: Option<Scene>,
+    curve: Option<Curve>,
+    sampling: Option<Sampling>,
+    mesher: Mesher,
+    mesh: Mesh,
+    polylines: Vec<Polyline>,
+    active: usize,
+}
+
+impl Default for Velocurve {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+fn flat(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> Float64Array {
+    let v: Vec<f64> = samples.iter().map(f).collect();
+    Float64Array::from(&v[..])
+}
+
+fn positions(samples: &[Sample]) -> Float64Array {
+    let v: Vec<f64> = samples.iter().flat_map(|s| s.p.to_array()).collect();
+    Float64Array::from(&v[..])
+}
+
+#[wasm_bindgen]
+impl Velocurve {
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> Velocurve {
+        Velocurve {
+            scene: None,
+            curve: None,
+            sampling: None,
+            mesher: Mesher::default(),
+            mesh: Mesh::default(),
+            polylines: Vec::new(),
+            active: 0,
+        }
+    }
+
+    /// Validate and load a scene (JSON text), then sample both sequences. On error the
+    /// previous scene stays loaded and the error's message names the field.
+    #[wasm_bindgen(js_name = setScene)]
+    pub fn set_scene(&mut self, json: &str) -> Result<(), JsError> {
+        let scene = Scene::from_json_str(json).map_err(|e| JsError::new(e.message()))?;
+        let curve = scene.curve().map_err(|e| JsError::new(e.message()))?;
+        let sampling = scene.sample_with(&curve, scene.method).map_err(|e| JsError::new(e.message()))?;
+        self.scene = Some(scene);
+        self.curve = Some(curve);
+        self.sampling = Some(sampling);
+        self.polylines.clear();
+        Ok(())
+    }
+
+    /// The loaded scene in normalised JSON (every key present).
+    #[wasm_bindgen(js_name = sceneJson)]
+    pub fn scene_json(&self) -> String {
+        self.scene.as_ref().map(|s| s.to_json().to_string()).unwrap_or_default()
+    }
+
+    fn sampling(&self) -> Result<&Sampling, JsError> {
+        self.sampling.as_ref().ok_or_else(|| JsError::new("no scene loaded"))
+    }
+
+    /// Number of samples per sequence (N + 1).
+    #[wasm_bindgen(js_name = sampleCount)]
+    pub fn sample_count(&self) -> usize {
+        self.sampling.as_ref().map_or(0, |s| s.velocity.len())
+    }
+
+    /// s(duration), the signed arc length travelled.
+    pub fn length(&self) -> f64 {
+        self.sampling.as_ref().map_or(0.0, |s| s.length)
+    }
+
+    /// Velocity samples: x, y, z per frame.
+    #[wasm_bindgen(js_name = velocityPositions)]
+    pub fn velocity_positions(&self) -> Result<Float64Array, JsError> {
+        Ok(positions(&self.sampling()?.velocity))
+    }
+
+    /// Linear (equal arc-length) samples: x, y, z per frame.
+    #[wasm_bindgen(js_name = linearPositions)]
+    pub fn linear_positions(&self) -> Result<Float64Array, JsError> {
+        Ok(positions(&self.sampling()?.linear))
+    }
+
+    /// Per-frame values of the velocity sequence: `t`, `s`, `v`, `vdot` or `residual`.
+    #[wasm_bindgen(js_name = velocityColumn)]
+    pub fn velocity_column(&self, name: &str) -> Result<Float64Array, JsError> {
+        let v = &self.sampling()?.velocity;
+        Ok(match name {
+            "t" => flat(v, |s| s.t),
+            "s" => flat(v, |s| s.s),
+            "v" => flat(v, |s| s.v),
+            "vdot" => flat(v, |s| s.vdot),
+            "residual" => flat(v, |s| s.residual),
+            _ => return Err(JsError::new(&format!("unknown column '{name}'"))),
+        })
+    }
+
+    /// Mesh surface `which` (0 = g, 1 = q) over the scene bounds at `resolution` cells per
+    /// axis; read the result with `meshPositions`, `meshNormals`, `meshIndices`.
+    #[wasm_bindgen(js_name = meshSurface)]
+    pub fn mesh_surface(&mut self, which: u32, resolution: u32) -> Result<(), JsError> {
+        let (Some(scene), Some(curve)) = (&self.scene, &self.curve) else {
+            return Err(JsError::new("no scene loaded"));
+        };
+        let s = if which == 0 { &curve.g } else { &curve.q };
+        self.mesh = self.mesher.mesh(s, scene.bounds, resolution).map_err(|e| JsError::new(e.message()))?;
+        Ok(())
+    }
+
+    #[wasm_bindgen(js_name = meshPositions)]
+    pub fn mesh_positions(&self) -> Float32Array {
+        Float32Array::from(&self.mesh.positions[..])
+    }
+
+    #[wasm_bindgen(js_name = meshNormals)]
+    pub fn mesh_normals(&self) -> Float32Array {
+        Float32Array::from(&self.mesh.normals[..])
+    }
+
+    #[wasm_bindgen(js_name = meshIndices)]
+    pub fn mesh_indices(&self) -> Uint32Array {
+        Uint32Array::from(&self.mesh.indices[..])
+    }
+
+    /// Trace every component of the curve inside the bounds, and the one through the start;
+    /// returns the number of components. The active one (through the start) is
+    /// `activeComponent()`.
+    #[wasm_bindgen(js_name = traceCurve)]
+    pub fn trace_curve(&mut self) -> Result<usize, JsError> {
+        let (Some(scene), Some(curve)) = (&self.scene, &self.curve) else {
+            return Err(JsError::new("no scene loaded"));
+        };
+        let b = scene.bounds;
+        let tol = TRACE_TOL * (b[1] - b[0]).length();
+        let mut all = trace_all(curve, &b, 20, tol);
+        let active = trace_component(curve, scene.start, &b, tol).map_err(|e| JsError::new(e.message()))?;
+        // Replace the component through the start by the trace from the start.
+        let near = (b[1] - b[0]).length() / 30.0;
+        let on_active =
+            |q: &velocurve_core::glam::DVec3| active.points.iter().any(|a| (*a - *q).length() < near);
+        all.retain(|pl| !pl.points.iter().take(64).any(&on_active));
+        all.insert(0, active);
+        self.active = 0;
+        self.polylines = all;
+        Ok(self.polylines.len())
+    }
+
+    #[wasm_bindgen(js_name = activeComponent)]
+    pub fn active_component(&self) -> usize {
+        self.active
+    }
+
+    /// Points of component `i` as x, y, z triples.
+    #[wasm_bindgen(js_name = componentPoints)]
+    pub fn component_points(&self, i: usize) -> Float64Array {
+        let v: Vec<f64> = self
+            .polylines
+            .get(i)
+            .map_or(Vec::new(), |p| p.points.iter().flat_map(|q| q.to_array()).collect());
+        Float64Array::from(&v[..])
+    }
+
+    /// Whether component `i` is closed.
+    #[wasm_bindgen(js_name = componentClosed)]
+    pub fn component_closed(&self, i: usize) -> bool {
+        self.polylines.get(i).is_some_and(|p| p.closed)
+    }
+
+    /// The method in use: "exact", "taylor" or "taylor-projected".
+    pub fn method(&self) -> String {
+        self.sampling.as_ref().map_or(Method::Exact, |s| s.method).name().to_string()
+    }
+}

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# `npm test`: set-up (including Chromium + ChromeDriver), then every test layer in order.
+# Stops at the first failing step; prints one summary line per step at the end.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+export CARGO_HOME="${CARGO_HOME:-$HOME/.cargo}"
+export PATH="$ROOT/node_modules/.bin:$CARGO_HOME/bin:$HOME/.cargo/bin:$PATH"
+
+summary=()
+t_all=$(date +%s)
+step() {
+  local name=$1
+  shift
+  local t0
+  t0=$(date +%s)
+  printf '\n=== %s\n' "$name"
+  if "$@"; then
+    summary+=("PASS  $name ($(($(date +%s) - t0)) s)")
+  else
+    summary+=("FAIL  $name ($(($(date +%s) - t0)) s)")
+    finish 1
+  fi
+}
+finish() {
+  printf '\n=== summary\n'
+  printf '%s\n' "${summary[@]}"
+  printf 'total %s s\n' "$(($(date +%s) - t_all))"
+  exit "$1"
+}
+
+lint() {
+  cargo fmt --all -- --check &&
+    cargo clippy --workspace --all-targets --quiet -- -D warnings &&
+    cargo clippy -p velocurve-wasm --target wasm32-unknown-unknown --all-targets --quiet -- -D warnings &&
+    prettier --check --log-level warn web/src web/index.html tests scripts vite.config.js package.json
+}
+wasm_browser_tests() {
+  local args=()
+  [ -n "${CHROMEDRIVER:-}" ] && args=(--chromedriver "$CHROMEDRIVER")
+  wasm-pack --log-level warn test --headless --chrome "${args[@]}" rust/wasm
+}
+e2e() {
+  vite build --logLevel warn && node --test --test-concurrency=1 tests/e2e/
+}
+
+step "setup (toolchain, npm ci, Chromium, wasm build)" bash scripts/setup.sh --browser
+step "a. format + lint (cargo fmt, clippy -D warnings, prettier)" lint
+step "b. cargo test --workspace" cargo test --workspace --quiet
+step "c. wasm-pack test --headless --chrome rust/wasm" wasm_browser_tests
+step "d. vite build + browser end-to-end tests" e2e
+finish 0
