@@ -100,8 +100,9 @@ export async function nonBackgroundPixels(page) {
     for (let y = 0; y < c.height; y++) {
       for (let x = 0; x < c.width; x++) {
         const i = 4 * (y * c.width + x);
+        // A pixel counts when it was drawn (opaque) and differs from the clear colour.
         const d = Math.abs(data[i] - bg[0]) + Math.abs(data[i + 1] - bg[1]) + Math.abs(data[i + 2] - bg[2]);
-        if (d > 24) counts[x < half ? 0 : 1]++;
+        if (data[i + 3] === 255 && d > 24) counts[x < half ? 0 : 1]++;
       }
     }
     return counts;
