@@ -32,7 +32,7 @@ pub use error::Error;
 pub use expr::{Expr, ExprError};
 pub use glam;
 pub use mesh::{Mesh, Mesher};
-pub use sampler::{Method, Sample, Sampling, SingularPoint};
+pub use sampler::{Method, MethodErrors, Sample, Sampling, SingularPoint};
 pub use scene::Scene;
 pub use speed::{Interp, Knot, SpeedProfile};
 pub use surface::Surface;

@@ -446,6 +446,32 @@ fn taylor(
     Ok(out)
 }
 
+/// How far a method's velocity samples are from the exact ones (the page's error readout).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MethodErrors {
+    /// Largest residual max(|g|/|∇g|, |q|/|∇q|) of the method's samples: distance off the curve.
+    pub max_residual: f64,
+    /// Largest |p_method − p_exact| over the frames.
+    pub max_position_error: f64,
+    /// Largest timing error: the arc length along the curve between the method's sample
+    /// (projected onto the curve) and the exact one, i.e. |s_reached − s(tₙ)|.
+    pub max_timing_error: f64,
+}
+
+/// Compare `method` samples with `exact` samples of the same scene, frame by frame.
+pub fn compare(curve: &Curve, method: &[Sample], exact: &[Sample], max_step: f64) -> MethodErrors {
+    let m = Marcher::new(curve, max_step);
+    let mut e = MethodErrors::default();
+    for (a, b) in method.iter().zip(exact) {
+        e.max_residual = e.max_residual.max(a.residual);
+        e.max_position_error = e.max_position_error.max((a.p - b.p).length());
+        let on = curve.project(a.p).map(|pr| pr.p).unwrap_or(a.p);
+        let ds = m.arc_between(b.p, b.k, on).abs();
+        e.max_timing_error = e.max_timing_error.max(ds);
+    }
+    e
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

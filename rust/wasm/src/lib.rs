@@ -5,7 +5,7 @@
 
 use js_sys::{Float32Array, Float64Array, Uint32Array};
 use velocurve_core::curve::Curve;
-use velocurve_core::sampler::{Method, Sample, Sampling};
+use velocurve_core::sampler::{compare, Method, MethodErrors, Sample, Sampling};
 use velocurve_core::trace::{trace_all, trace_component, Polyline};
 use velocurve_core::{Mesh, Mesher, Scene};
 use wasm_bindgen::prelude::*;
@@ -19,6 +19,7 @@ pub struct Velocurve {
     scene: Option<Scene>,
     curve: Option<Curve>,
     sampling: Option<Sampling>,
+    errors: MethodErrors,
     mesher: Mesher,
     mesh: Mesh,
     polylines: Vec<Polyline>,
@@ -49,6 +50,7 @@ impl Velocurve {
             scene: None,
             curve: None,
             sampling: None,
+            errors: MethodErrors::default(),
             mesher: Mesher::default(),
             mesh: Mesh::default(),
             polylines: Vec::new(),
@@ -63,6 +65,13 @@ impl Velocurve {
         let scene = Scene::from_json_str(json).map_err(|e| JsError::new(e.message()))?;
         let curve = scene.curve().map_err(|e| JsError::new(e.message()))?;
         let sampling = scene.sample_with(&curve, scene.method).map_err(|e| JsError::new(e.message()))?;
+        self.errors = if scene.method == Method::Exact {
+            compare(&curve, &sampling.velocity, &sampling.velocity, scene.max_step())
+        } else {
+            // The reference for the readout: the same scene sampled exactly.
+            let exact = scene.sample_with(&curve, Method::Exact).map_err(|e| JsError::new(e.message()))?;
+            compare(&curve, &sampling.velocity, &exact.velocity, scene.max_step())
+        };
         self.scene = Some(scene);
         self.curve = Some(curve);
         self.sampling = Some(sampling);
@@ -115,6 +124,80 @@ impl Velocurve {
             "residual" => flat(v, |s| s.residual),
             _ => return Err(JsError::new(&format!("unknown column '{name}'"))),
         })
+    }
+
+    /// Per-frame values of the linear sequence: `t`, `s`, `v` or `residual`.
+    #[wasm_bindgen(js_name = linearColumn)]
+    pub fn linear_column(&self, name: &str) -> Result<Float64Array, JsError> {
+        let v = &self.sampling()?.linear;
+        Ok(match name {
+            "t" => flat(v, |s| s.t),
+            "s" => flat(v, |s| s.s),
+            "v" => flat(v, |s| s.v),
+            "residual" => flat(v, |s| s.residual),
+            _ => return Err(JsError::new(&format!("unknown column '{name}'"))),
+        })
+    }
+
+    /// The chosen method's errors against the exact method:
+    /// `[max residual, max position error, max timing error]` (zeros for `exact` itself, but
+    /// its residual).
+    pub fn errors(&self) -> Float64Array {
+        let e = &self.errors;
+        Float64Array::from(&[e.max_residual, e.max_position_error, e.max_timing_error][..])
+    }
+
+    /// Singular points crossed, as x, y, z triples.
+    #[wasm_bindgen(js_name = singularPoints)]
+    pub fn singular_points(&self) -> Float64Array {
+        let v: Vec<f64> = self
+            .sampling
+            .as_ref()
+            .map_or(Vec::new(), |s| s.singular_points.iter().flat_map(|p| p.p.to_array()).collect());
+        Float64Array::from(&v[..])
+    }
+
+    /// The frame at sample `n` of `sequence` ("velocity" or "linear"), for the overlays:
+    /// `[p, ∇g, ∇q, k, c, vT·k, ½(vT)²·c, ½v̇T²·k]` as 8 xyz triples (k is the travel tangent),
+    /// then `σ, v, v̇, T, t, s, residual`. The three vector terms are those of eq. (10).
+    #[wasm_bindgen(js_name = frameData)]
+    pub fn frame_data(&self, sequence: &str, n: usize) -> Result<Float64Array, JsError> {
+        let (Some(scene), Some(curve), Some(sm)) = (&self.scene, &self.curve, &self.sampling) else {
+            return Err(JsError::new("no scene loaded"));
+        };
+        let seq = match sequence {
+            "velocity" => &sm.velocity,
+            "linear" => &sm.linear,
+            _ => return Err(JsError::new(&format!("unknown sequence '{sequence}'"))),
+        };
+        let smp = seq.get(n).ok_or_else(|| JsError::new(&format!("frame {n} is out of range")))?;
+        let f = curve.frame(smp.p);
+        let k = if f.k.dot(smp.k) >= 0.0 { f.k } else { -f.k };
+        let t = 1.0 / scene.fps;
+        let vt = smp.v * t;
+        let terms = [vt * k, 0.5 * vt * vt * f.c, 0.5 * smp.vdot * t * t * k];
+        let mut out = Vec::with_capacity(31);
+        for v in [smp.p, f.grad_g, f.grad_q, k, f.c, terms[0], terms[1], terms[2]] {
+            out.extend_from_slice(&v.to_array());
+        }
+        out.extend_from_slice(&[f.sigma, smp.v, smp.vdot, t, smp.t, smp.s, smp.residual]);
+        Ok(Float64Array::from(&out[..]))
+    }
+
+    /// The speed profile sampled at `count` (≥ 2) evenly spaced times over [0, duration]:
+    /// `t, v, v̇, s` per time, for the editor's plots.
+    #[wasm_bindgen(js_name = speedCurve)]
+    pub fn speed_curve(&self, count: usize) -> Float64Array {
+        let Some(scene) = &self.scene else { return Float64Array::new_with_length(0) };
+        let n = count.clamp(2, 10_000);
+        let s0 = scene.speed.s(0.0);
+        let mut out = Vec::with_capacity(4 * n);
+        for i in 0..n {
+            let t = scene.duration * i as f64 / (n - 1) as f64;
+            let e = scene.speed.eval(t);
+            out.extend_from_slice(&[t, e.v, e.vdot, e.s - s0]);
+        }
+        Float64Array::from(&out[..])
     }
 
     /// Mesh surface `which` (0 = g, 1 = q) over the scene bounds at `resolution` cells per
