@@ -180,12 +180,19 @@ impl Curve {
     /// transverse to the curve. Returns the point and the unit tangent ∇g×∇q/|…| there.
     pub fn solve_on_plane(&self, p0: DVec3, a: DVec3, n: DVec3, sigma: f64) -> Option<(DVec3, DVec3)> {
         let mut p = p0;
+        let mut prev = f64::INFINITY;
         for _ in 0..MAX_NEWTON {
             let (g, q, gg, gq) = self.grads(p);
             let h = n.dot(p - a) - sigma;
             let d = solve3([gg, gq, n], [g, q, h])?;
             p -= d;
-            if d.length() <= 4.0 * f64::EPSILON * (1.0 + p.length()) {
+            let dl = d.length();
+            let scale = 1.0 + p.length();
+            // Converged: the step is at rounding level, or (near a singular point, where the
+            // Jacobian is ill-conditioned) it stopped shrinking at a level far below 1e-12.
+            let stalled = dl <= 1e-13 * scale && dl > 0.25 * prev;
+            prev = dl;
+            if dl <= 4.0 * f64::EPSILON * scale || stalled {
                 let (_, _, gg, gq) = self.grads(p);
                 let t = gg.cross(gq);
                 let l = t.length();

@@ -588,6 +588,25 @@ mod tests {
         }
     }
 
+    /// Viviani's curve crosses itself at (2, 0, 0), where the sphere and the cylinder touch.
+    #[test]
+    fn viviani_passes_its_crossing() {
+        let c = curve("x^2 + y^2 + z^2 - 4", "(x - 1)^2 + y^2 - 1");
+        let sp = ramp(1.0, 1.0, 8.0);
+        let out = run(&c, DVec3::new(1.0, 1.0, 2f64.sqrt()), &sp, 24.0, 8.0, Method::Exact);
+        let ds = 1.0 / 24.0;
+        for w in out.velocity.windows(2) {
+            let chord = (w[1].p - w[0].p).length();
+            assert!(chord <= ds && chord > 0.99 * ds, "chord {chord} for arc {ds} at {}", w[0].p);
+            assert!(w[1].residual < 1e-12);
+        }
+        assert!(
+            out.singular_points.iter().any(|s| (s.p - DVec3::new(2.0, 0.0, 0.0)).length() < 1e-5),
+            "{:?}",
+            out.singular_points
+        );
+    }
+
     #[test]
     fn negative_speed_moves_backwards_and_reverse_flips() {
         let c = curve("x^2 + y^2 + z^2 - 1", "z - 0.6");

@@ -1,0 +1,100 @@
+//! The `velocurve` binary end to end: output shape and values, CSV, validation, and bad input
+//! (exit code 2, one line on stderr naming the field).
+
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+const FIXTURE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures/sphere-plane.json");
+
+fn run(args: &[&str], stdin: Option<&str>) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_velocurve"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn velocurve");
+    let mut pipe = child.stdin.take().unwrap();
+    if let Some(text) = stdin {
+        pipe.write_all(text.as_bytes()).unwrap();
+    }
+    drop(pipe);
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn sample_prints_both_sequences() {
+    let out = run(&["sample", FIXTURE], None);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["version"], 1);
+    assert_eq!(v["method"], "taylor");
+    // s(2) = ∫₀² (0.5 + 0.5 t) dt = 2.
+    assert_eq!(v["length"].as_f64().unwrap(), 2.0);
+    let vel = v["velocity"].as_array().unwrap();
+    let lin = v["linear"].as_array().unwrap();
+    assert_eq!((vel.len(), lin.len()), (49, 49));
+    assert_eq!(vel[0]["p"], serde_json::json!([0.8, 0.0, 0.6]));
+    assert_eq!(vel[0]["v"].as_f64().unwrap(), 0.5);
+    // The last linear sample is at arc length 2 on the circle of radius 0.8: angle −2.5.
+    let p: Vec<f64> = lin[48]["p"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    let th = -2.0f64 / 0.8;
+    assert!((p[0] - 0.8 * th.cos()).abs() < 1e-12 && (p[1] - 0.8 * th.sin()).abs() < 1e-12, "{p:?}");
+    assert_eq!(v["singular_points"], serde_json::json!([]));
+}
+
+#[test]
+fn csv_and_stdin() {
+    let text = std::fs::read_to_string(FIXTURE).unwrap();
+    let out = run(&["sample", "-", "--format", "csv"], Some(&text));
+    assert!(out.status.success());
+    let s = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = s.lines().collect();
+    assert_eq!(lines[0], "sequence,n,t,s,v,x,y,z,residual");
+    assert_eq!(lines.len(), 1 + 2 * 49);
+    assert!(lines[1].starts_with("velocity,0,0,0,0.5,0.8,0,0.6,"));
+}
+
+#[test]
+fn validate_and_help() {
+    let out = run(&["validate", FIXTURE], None);
+    assert!(out.status.success());
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), "ok\n");
+    let out = run(&["--help"], None);
+    assert!(out.status.success());
+    assert!(String::from_utf8(out.stdout).unwrap().contains("velocurve sample SCENE.json"));
+}
+
+fn bad(args: &[&str], stdin: Option<&str>) -> String {
+    let out = run(args, stdin);
+    assert_eq!(out.status.code(), Some(2), "stdout {}", String::from_utf8_lossy(&out.stdout));
+    assert!(out.stdout.is_empty());
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1, "one line wanted, got {err:?}");
+    assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE"));
+    err
+}
+
+#[test]
+fn bad_input_exits_2_with_one_line() {
+    let e = bad(
+        &["sample", "-"],
+        Some(
+            r#"{"surfaces": {"g": "x+sinn(x)", "q": "z"}, "start": [0,0,0], "speed": {"knots": [[0,1],[1,1]]}}"#,
+        ),
+    );
+    assert_eq!(e, "velocurve: surfaces.g: unknown function 'sinn' at column 3\n");
+    let e = bad(&["sample", "/nonexistent/scene.json"], None);
+    assert!(e.starts_with("velocurve: cannot read /nonexistent/scene.json"), "{e}");
+    let e = bad(&["frobnicate"], None);
+    assert!(e.contains("unknown command 'frobnicate'"));
+    let e = bad(&["sample", FIXTURE, "--format", "xml"], None);
+    assert!(e.contains("--format: unknown format 'xml'"));
+    let e = bad(
+        &["sample", "-"],
+        Some(
+            r#"{"surfaces": {"g": "x^2+y^2+z^2-1", "q": "z-0.6"}, "start": [0,0,0.6], "speed": {"knots": [[0,1],[1,1]]}}"#,
+        ),
+    );
+    assert!(e.contains("start point (0, 0, 0.6) is not near the curve g=q=0"), "{e}");
+}
