@@ -5,12 +5,15 @@
 use serde_json::{json, Value};
 use std::io::{Read, Write};
 use std::process::ExitCode;
-use velocurve_core::{Sample, Sampling, Scene};
+use velocurve_core::scene::ArmSequences;
+use velocurve_core::{ArmPose, Sample, Sampling, Scene};
 
 const HELP: &str = "velocurve: velocity interpolation along implicit curves g = q = 0
 
 USAGE:
     velocurve sample SCENE.json [--format json|csv]   both sample sequences (velocity, linear)
+    velocurve bvh SCENE.json [--sequence velocity|linear]
+                                                      the arm's motion as BVH (default: velocity)
     velocurve validate SCENE.json                     check a scene; prints 'ok' or the error
     velocurve --help                                  this text
 
@@ -53,7 +56,17 @@ fn sample_json(s: &Sample, with_v: bool) -> Value {
     o
 }
 
-fn output_json(out: &Sampling) -> Value {
+fn pose_json(p: &ArmPose) -> Value {
+    json!({
+        "shoulder": p.euler_deg[0],
+        "elbow": p.euler_deg[1],
+        "wrist": p.euler_deg[2],
+        "reached": p.reached,
+        "distance": p.distance,
+    })
+}
+
+fn output_json(out: &Sampling, arm: &ArmSequences) -> Value {
     json!({
         "version": 1,
         "method": out.method.name(),
@@ -61,6 +74,12 @@ fn output_json(out: &Sampling) -> Value {
         "velocity": out.velocity.iter().map(|s| sample_json(s, true)).collect::<Vec<_>>(),
         "linear": out.linear.iter().map(|s| sample_json(s, false)).collect::<Vec<_>>(),
         "singular_points": out.singular_points.iter().map(|p| json!({"p": p.p.to_array(), "s": p.s, "sigma": p.sigma})).collect::<Vec<_>>(),
+        "arm": {
+            "config": arm.config.to_json(),
+            "channels": velocurve_core::ik::EULER_CHANNELS,
+            "velocity": arm.velocity.iter().map(pose_json).collect::<Vec<_>>(),
+            "linear": arm.linear.iter().map(pose_json).collect::<Vec<_>>(),
+        },
     })
 }
 
@@ -81,9 +100,10 @@ fn run(args: &[String]) -> Result<String, Failure> {
     let cmd = args.first().map(String::as_str);
     match cmd {
         None | Some("--help") | Some("-h") | Some("help") => Ok(format!("{HELP}\n")),
-        Some("sample") | Some("validate") => {
+        Some("sample") | Some("validate") | Some("bvh") => {
             let mut path = None;
             let mut format = "json".to_string();
+            let mut sequence = "velocity".to_string();
             let mut it = args[1..].iter();
             while let Some(a) = it.next() {
                 match a.as_str() {
@@ -94,6 +114,12 @@ fn run(args: &[String]) -> Result<String, Failure> {
                             .ok_or_else(|| Failure::Usage("--format needs json or csv".into()))?
                     }
                     f if f.starts_with("--format=") => format = f["--format=".len()..].to_string(),
+                    "--sequence" => {
+                        sequence = it
+                            .next()
+                            .cloned()
+                            .ok_or_else(|| Failure::Usage("--sequence needs velocity or linear".into()))?
+                    }
                     f if f.starts_with("--") => return Err(Failure::Usage(format!("unknown option '{f}'"))),
                     p => {
                         if path.replace(p.to_string()).is_some() {
@@ -111,11 +137,22 @@ fn run(args: &[String]) -> Result<String, Failure> {
             if cmd == Some("validate") {
                 return Ok("ok\n".into());
             }
-            let out = scene.sample().map_err(|e| Failure::Input(e.to_string()))?;
+            if sequence != "velocity" && sequence != "linear" {
+                return Err(Failure::Usage(format!(
+                    "--sequence: unknown sequence '{sequence}' (use velocity or linear)"
+                )));
+            }
+            let curve = scene.curve().map_err(|e| Failure::Input(e.to_string()))?;
+            let out = scene.sample_with(&curve, scene.method).map_err(|e| Failure::Input(e.to_string()))?;
+            let arm = scene.arm_poses(&curve, &out);
+            if cmd == Some("bvh") {
+                let poses = if sequence == "linear" { &arm.linear } else { &arm.velocity };
+                return Ok(velocurve_core::bvh::write(&arm.config, poses, scene.fps));
+            }
             if format == "csv" {
                 Ok(output_csv(&out))
             } else {
-                Ok(format!("{}\n", output_json(&out)))
+                Ok(format!("{}\n", output_json(&out, &arm)))
             }
         }
         Some(other) => Err(Failure::Usage(format!("unknown command '{other}' (try velocurve --help)"))),

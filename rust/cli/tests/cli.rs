@@ -98,3 +98,73 @@ fn bad_input_exits_2_with_one_line() {
     );
     assert!(e.contains("start point (0, 0, 0.6) is not near the curve g=q=0"), "{e}");
 }
+
+/// The corpus of bad scenes in tests/fixtures/bad/: each must exit 2 with one line on stderr
+/// that starts with the field named in expect.json. A run longer than 5 s counts as a hang
+/// (a watchdog, not a benchmark: the README's Reliability table reports the measured times).
+#[test]
+fn bad_corpus() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures/bad");
+    let expect: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(format!("{dir}/expect.json")).unwrap()).unwrap();
+    let expect = expect.as_object().unwrap();
+    let mut seen = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_str().unwrap().to_string();
+        if name == "expect.json" || !name.ends_with(".json") {
+            continue;
+        }
+        let field =
+            expect.get(&name).and_then(|v| v.as_str()).unwrap_or_else(|| panic!("{name} not in expect.json"));
+        let mut child = Command::new(env!("CARGO_BIN_EXE_velocurve"))
+            .args(["sample", path.to_str().unwrap()])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let t0 = std::time::Instant::now();
+        while child.try_wait().unwrap().is_none() {
+            if t0.elapsed().as_secs() >= 5 {
+                child.kill().unwrap();
+                panic!("{name}: velocurve hung (killed after 5 s)");
+            }
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(out.status.code(), Some(2), "{name}: exit code; stderr {err:?}");
+        assert!(out.stdout.is_empty(), "{name}: printed to stdout");
+        assert_eq!(err.lines().count(), 1, "{name}: one line wanted, got {err:?}");
+        let want = format!("velocurve: {field}");
+        assert!(err.starts_with(&want), "{name}: wanted a message starting {want:?}, got {err:?}");
+        seen += 1;
+    }
+    assert!(seen >= 40, "only {seen} bad scenes");
+}
+
+/// `velocurve bvh`: the file parses, has N + 1 frames at 1/fps, and its End Site (the hand tip,
+/// by forward kinematics of the file itself) follows the velocity samples within 1e-5.
+#[test]
+fn bvh_end_site_follows_the_velocity_samples() {
+    let out = run(&["bvh", FIXTURE], None);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let bvh = velocurve_core::bvh::parse(&text).unwrap();
+    assert_eq!(bvh.frames.len(), 49);
+    assert!((bvh.frame_time - 1.0 / 24.0).abs() < 1e-12);
+    let samples = run(&["sample", FIXTURE], None);
+    let v: serde_json::Value = serde_json::from_slice(&samples.stdout).unwrap();
+    let vel = v["velocity"].as_array().unwrap();
+    let arm = v["arm"]["velocity"].as_array().unwrap();
+    for (n, s) in vel.iter().enumerate() {
+        let p: Vec<f64> = s["p"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        let tip = *bvh.fk(n).last().unwrap();
+        assert_eq!(arm[n]["reached"], true, "frame {n} unreached");
+        let d = (tip - velocurve_core::glam::DVec3::new(p[0], p[1], p[2])).length();
+        assert!(d < 1e-5, "frame {n}: End Site {tip} is {d} from the sample {p:?}");
+    }
+    let lin = run(&["bvh", FIXTURE, "--sequence", "linear"], None);
+    assert!(lin.status.success());
+    assert_ne!(lin.stdout, text.as_bytes());
+}

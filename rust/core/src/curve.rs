@@ -151,7 +151,7 @@ impl Curve {
             let res = residual_of(g, q, a, b);
             if !res.is_finite() {
                 return Err(Error::new(format!(
-                    "projection of {} reached {} where g or q is not finite",
+                    "point {} is not near the curve g=q=0: g, q or their gradients are not finite at {}",
                     fmt_point(p0),
                     fmt_point(p)
                 )));
@@ -209,6 +209,9 @@ impl Curve {
 /// max(|g|/|∇g|, |q|/|∇q|).
 #[inline]
 pub fn residual_of(g: f64, q: f64, a: DVec3, b: DVec3) -> f64 {
+    if !(g.is_finite() && q.is_finite() && a.is_finite() && b.is_finite()) {
+        return f64::INFINITY;
+    }
     let rg = if g == 0.0 { 0.0 } else { g.abs() / a.length() };
     let rq = if q == 0.0 { 0.0 } else { q.abs() / b.length() };
     rg.max(rq)

@@ -13,13 +13,16 @@
 //! - eqs. (7)–(10) the velocity interpolation step: [`sampler`] (`Method::Taylor`);
 //! - the exact-timing method and the "linear" sequence: [`sampler`];
 //! - whole-curve tracing for display: [`trace`]; surface meshes: [`mesh`];
+//! - the arm (section 2.4): analytic two-bone IK [`ik`], BVH export [`bvh`];
 //! - scene files: [`scene`].
 //!
 //! Everything is `f64` on glam's `DVec3`; errors are [`Error`] values with one-line messages.
 
+pub mod bvh;
 pub mod curve;
 pub mod error;
 pub mod expr;
+pub mod ik;
 pub mod mesh;
 pub mod sampler;
 pub mod scene;
@@ -31,6 +34,7 @@ pub use curve::{Curve, Frame};
 pub use error::Error;
 pub use expr::{Expr, ExprError};
 pub use glam;
+pub use ik::{ArmConfig, ArmPose};
 pub use mesh::{Mesh, Mesher};
 pub use sampler::{Method, MethodErrors, Sample, Sampling, SingularPoint};
 pub use scene::Scene;

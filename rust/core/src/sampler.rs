@@ -143,6 +143,9 @@ const GL_W: [f64; 6] = [
     0.171_324_492_379_170_4,
 ];
 
+/// The sequences may travel at most this many times the longest substep in all.
+pub const MAX_TRAVEL_STEPS: f64 = 1e5;
+
 /// Most substeps one call to [`Marcher::advance`] may take.
 pub const MAX_SUBSTEPS: usize = 200_000;
 
@@ -377,6 +380,20 @@ pub fn sample(spec: &SampleSpec) -> Result<Sampling, Error> {
     let s0 = spec.speed.s(0.0);
     let length = spec.speed.s(spec.timing.duration) - s0;
 
+    // Guard against absurd speeds: bound the total distance the two sequences travel.
+    let limit = MAX_TRAVEL_STEPS * spec.max_step;
+    let travel =
+        |f: &dyn Fn(f64) -> f64| -> f64 { times.windows(2).map(|w| (f(w[1]) - f(w[0])).abs()).sum::<f64>() };
+    let total = travel(&|t| spec.speed.s(t));
+    if !(total <= limit) || !(length.abs() <= limit) {
+        return Err(Error::new(format!(
+            "speed: the samples would travel an arc length of {}, more than the limit of {} \
+             ({} times the longest substep); lower the speed or the duration",
+            fmt_num(total.max(length.abs())),
+            fmt_num(limit),
+            MAX_TRAVEL_STEPS
+        )));
+    }
     let vel_targets: Vec<(f64, f64, f64, f64)> = times
         .iter()
         .map(|&t| {

@@ -17,7 +17,9 @@
 
 use crate::curve::Curve;
 use crate::expr::MAX_EXPR_LEN;
+use crate::ik::{solve_sequence, ArmConfig, ArmPose, Target};
 use crate::mesh::MAX_RESOLUTION;
+use crate::sampler::Sample;
 use crate::sampler::{sample, Method, SampleSpec, Sampling, Timing};
 use crate::speed::{Interp, Knot, SpeedProfile, MAX_KNOTS};
 use crate::surface::Surface;
@@ -48,6 +50,17 @@ pub struct Scene {
     pub method: Method,
     pub bounds: [DVec3; 2],
     pub resolution: u32,
+    /// The arm; `None` places it automatically ([`ArmConfig::auto`]).
+    pub arm: Option<ArmConfig>,
+}
+
+/// The arm's poses for both sequences (the paper's "skeleton sequence", section 2.5).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmSequences {
+    /// The arm used: the scene's, or the automatic placement.
+    pub config: ArmConfig,
+    pub velocity: Vec<ArmPose>,
+    pub linear: Vec<ArmPose>,
 }
 
 fn type_name(v: &Value) -> &'static str {
@@ -300,7 +313,12 @@ impl Scene {
                 }
             },
         };
-        let scene = Scene { g, q, params, start, reverse, speed, fps, duration, method, bounds, resolution };
+        let arm = match m.get("arm") {
+            None => None,
+            Some(v) => Some(ArmConfig::from_json(v).map_err(Error::new)?),
+        };
+        let scene =
+            Scene { g, q, params, start, reverse, speed, fps, duration, method, bounds, resolution, arm };
         scene.curve()?; // report expression errors now
         Ok(scene)
     }
@@ -317,7 +335,7 @@ impl Scene {
                 _ => json!([k.t, k.v]),
             })
             .collect();
-        json!({
+        let mut v = json!({
             "version": 1,
             "surfaces": {"g": self.g, "q": self.q},
             "params": params,
@@ -329,7 +347,33 @@ impl Scene {
             "method": self.method.name(),
             "bounds": [self.bounds[0].to_array(), self.bounds[1].to_array()],
             "resolution": self.resolution,
-        })
+        });
+        if let Some(arm) = &self.arm {
+            v["arm"] = arm.to_json();
+        }
+        v
+    }
+
+    /// Solve the arm for both sequences: targets are the samples, with the curve's k (travel
+    /// direction) and c (eq. 5) at each for the hand orientation.
+    pub fn arm_poses(&self, curve: &Curve, sampling: &Sampling) -> ArmSequences {
+        let targets = |seq: &[Sample]| -> Vec<Target> {
+            seq.iter()
+                .map(|s| {
+                    let f = curve.frame(s.p);
+                    let c = if f.c.is_finite() { f.c } else { DVec3::ZERO };
+                    Target { p: s.p, k: s.k, c }
+                })
+                .collect()
+        };
+        let (tv, tl) = (targets(&sampling.velocity), targets(&sampling.linear));
+        let config = self.arm.clone().unwrap_or_else(|| {
+            let pts: Vec<DVec3> = tv.iter().chain(&tl).map(|t| t.p).collect();
+            ArmConfig::auto(&pts)
+        });
+        let velocity = solve_sequence(&config, &tv);
+        let linear = solve_sequence(&config, &tl);
+        ArmSequences { config, velocity, linear }
     }
 
     fn param_refs(&self) -> Vec<(&str, f64)> {

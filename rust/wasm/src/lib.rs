@@ -6,6 +6,7 @@
 use js_sys::{Float32Array, Float64Array, Uint32Array};
 use velocurve_core::curve::Curve;
 use velocurve_core::sampler::{compare, Method, MethodErrors, Sample, Sampling};
+use velocurve_core::scene::ArmSequences;
 use velocurve_core::trace::{trace_all, trace_component, Polyline};
 use velocurve_core::{Mesh, Mesher, Scene};
 use wasm_bindgen::prelude::*;
@@ -20,6 +21,7 @@ pub struct Velocurve {
     curve: Option<Curve>,
     sampling: Option<Sampling>,
     errors: MethodErrors,
+    arm: Option<ArmSequences>,
     mesher: Mesher,
     mesh: Mesh,
     polylines: Vec<Polyline>,
@@ -51,6 +53,7 @@ impl Velocurve {
             curve: None,
             sampling: None,
             errors: MethodErrors::default(),
+            arm: None,
             mesher: Mesher::default(),
             mesh: Mesh::default(),
             polylines: Vec::new(),
@@ -72,6 +75,7 @@ impl Velocurve {
             let exact = scene.sample_with(&curve, Method::Exact).map_err(|e| JsError::new(e.message()))?;
             compare(&curve, &sampling.velocity, &exact.velocity, scene.max_step())
         };
+        self.arm = Some(scene.arm_poses(&curve, &sampling));
         self.scene = Some(scene);
         self.curve = Some(curve);
         self.sampling = Some(sampling);
@@ -269,6 +273,44 @@ impl Velocurve {
     #[wasm_bindgen(js_name = componentClosed)]
     pub fn component_closed(&self, i: usize) -> bool {
         self.polylines.get(i).is_some_and(|p| p.closed)
+    }
+
+    fn arm_seq(&self, sequence: &str) -> Result<(&ArmSequences, &[velocurve_core::ArmPose]), JsError> {
+        let arm = self.arm.as_ref().ok_or_else(|| JsError::new("no scene loaded"))?;
+        match sequence {
+            "velocity" => Ok((arm, &arm.velocity)),
+            "linear" => Ok((arm, &arm.linear)),
+            _ => Err(JsError::new(&format!("unknown sequence '{sequence}'"))),
+        }
+    }
+
+    /// The arm's pose per frame of `sequence`: 14 numbers each, shoulder, elbow, wrist and hand
+    /// tip (xyz), then reached (1 or 0) and the distance from the tip to the target.
+    #[wasm_bindgen(js_name = armPoses)]
+    pub fn arm_poses(&self, sequence: &str) -> Result<Float64Array, JsError> {
+        let (_, poses) = self.arm_seq(sequence)?;
+        let mut v = Vec::with_capacity(14 * poses.len());
+        for p in poses {
+            for q in [p.shoulder, p.elbow, p.wrist, p.tip] {
+                v.extend_from_slice(&q.to_array());
+            }
+            v.push(if p.reached { 1.0 } else { 0.0 });
+            v.push(p.distance);
+        }
+        Ok(Float64Array::from(&v[..]))
+    }
+
+    /// The arm's motion for `sequence` as a BVH file (the same text as `velocurve bvh`).
+    pub fn bvh(&self, sequence: &str) -> Result<String, JsError> {
+        let (arm, poses) = self.arm_seq(sequence)?;
+        let fps = self.scene.as_ref().map_or(24.0, |s| s.fps);
+        Ok(velocurve_core::bvh::write(&arm.config, poses, fps))
+    }
+
+    /// The arm configuration in use (the scene's `arm`, or the automatic placement), as JSON.
+    #[wasm_bindgen(js_name = armJson)]
+    pub fn arm_json(&self) -> String {
+        self.arm.as_ref().map(|a| a.config.to_json().to_string()).unwrap_or_default()
     }
 
     /// The method in use: "exact", "taylor" or "taylor-projected".
