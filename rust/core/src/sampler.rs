@@ -679,4 +679,64 @@ mod tests {
         .to_string();
         assert!(e.starts_with("start point (0, 0, 0.6) is not near the curve g=q=0: residual"), "{e}");
     }
+
+    mod props {
+        use super::*;
+        use proptest::prelude::*;
+
+        proptest! {
+            #![proptest_config(ProptestConfig::with_cases(48))]
+
+            /// Random sphere ∩ tilted plane (a circle of radius ρ in closed form) and random
+            /// ramps: every exact sample is on the curve (residual ≤ 1e-12) and within 1e-10 of
+            /// the point at arc length s(tₙ).
+            #[test]
+            fn exact_samples_on_random_circles(
+                r in 0.5f64..2.0, frac in -0.8f64..0.8, th in 0.0f64..3.1, ph in 0.0f64..6.2,
+                v0 in 0.2f64..3.0, v1 in 0.2f64..3.0, fps in prop::sample::select(vec![24.0, 30.0, 60.0]),
+            ) {
+                let n = DVec3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos());
+                let d = frac * r;
+                let rho = (r * r - d * d).sqrt();
+                let u = n.any_orthonormal_vector();
+                let w = n.cross(u);
+                let g = format!("x^2 + y^2 + z^2 - {r}^2");
+                let q = format!("{} * x + {} * y + {} * z - {d}", n.x, n.y, n.z);
+                let c = curve(&g, &q);
+                let start = d * n + rho * u;
+                let sp = ramp(v0, v1, 3.0);
+                let out = run(&c, start, &sp, fps, 3.0, Method::Exact);
+                // Direction of travel at the start: k = ±w.
+                let sign = c.frame(start).k.dot(w).signum();
+                for smp in &out.velocity {
+                    let a = sign * smp.s / rho;
+                    let truth = d * n + rho * (a.cos() * u + a.sin() * w);
+                    let err = (smp.p - truth).length();
+                    prop_assert!(err < 1e-10, "position error {err:e} at s = {}", smp.s);
+                    prop_assert!(smp.residual <= 1e-12, "residual {:e}", smp.residual);
+                }
+            }
+
+            /// Random ellipsoids ∩ planes (no closed form): residual ≤ 1e-12, and consecutive
+            /// samples are a chord shorter than, but close to, the arc between them.
+            #[test]
+            fn exact_samples_on_random_ellipses(
+                a in 0.6f64..2.0, b in 0.6f64..2.0, cz in 0.6f64..2.0, h in -0.5f64..0.5, v in 0.3f64..2.0,
+            ) {
+                let c = curve(&format!("(x/{a})^2 + (y/{b})^2 + (z/{cz})^2 - 1"), &format!("z - {h}*{cz}"));
+                let start = DVec3::new(a * (1.0 - h * h).sqrt(), 0.0, h * cz);
+                let sp = ramp(v, v, 2.0);
+                let out = run(&c, start, &sp, 24.0, 2.0, Method::Exact);
+                let ds = v / 24.0;
+                // Largest curvature |c| (eq. 5) along the samples, with a margin for between them.
+                let kmax = 1.2 * out.velocity.iter().map(|s| c.frame(s.p).c.length()).fold(0.0, f64::max);
+                for w in out.velocity.windows(2) {
+                    prop_assert!(w[1].residual <= 1e-12);
+                    let chord = (w[1].p - w[0].p).length();
+                    prop_assert!(chord <= ds * (1.0 + 1e-12), "chord {chord} > arc {ds}");
+                    prop_assert!(chord >= ds * (1.0 - kmax * kmax * ds * ds / 24.0) - 1e-12, "chord {chord} too short");
+                }
+            }
+        }
+    }
 }

@@ -1,0 +1,33 @@
+//! Fuzz the scene loader end to end: any text is either rejected with a one-line error, or
+//! samples (both sequences) and solves the arm without panicking, and never yields NaN.
+#![no_main]
+use libfuzzer_sys::fuzz_target;
+use velocurve_core::Scene;
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(text) = std::str::from_utf8(data) else { return };
+    let scene = match Scene::from_json_str(text) {
+        Ok(s) => s,
+        Err(e) => {
+            assert!(!e.message().contains('\n'));
+            return;
+        }
+    };
+    // Keep each run short: the fuzzer explores the validator, not long animations.
+    if scene.duration * scene.fps > 2000.0 {
+        return;
+    }
+    let Ok(curve) = scene.curve() else { return };
+    match scene.sample_with(&curve, scene.method) {
+        Ok(out) => {
+            for s in out.velocity.iter().chain(&out.linear) {
+                assert!(s.p.is_finite(), "non-finite sample {:?}", s.p);
+            }
+            let arm = scene.arm_poses(&curve, &out);
+            for p in arm.velocity.iter().chain(&arm.linear) {
+                assert!(p.tip.is_finite() && p.distance.is_finite(), "non-finite pose");
+            }
+        }
+        Err(e) => assert!(!e.message().contains('\n')),
+    }
+});
