@@ -63,12 +63,12 @@ fn u_of_s(k: &Known, s: f64, dir: f64) -> f64 {
     u
 }
 
-/// Parameter of the curve point nearest `x`: a coarse search over u ± 8, then Newton on
+/// Parameter of the curve point nearest `x`: a coarse search over u ± 1, then Newton on
 /// (p(u) − x)·p'(u) = 0.
 fn nearest(k: &Known, x: DVec3, guess: f64) -> f64 {
     let mut u = guess;
     let mut best = ((k.p)(u) - x).length();
-    for i in -1600..=1600 {
+    for i in -200..=200 {
         let w = guess + i as f64 * 0.005;
         let d = ((k.p)(w) - x).length();
         if d < best {
@@ -76,6 +76,7 @@ fn nearest(k: &Known, x: DVec3, guess: f64) -> f64 {
             u = w;
         }
     }
+    let coarse = u;
     for _ in 0..50 {
         let h = 1e-6;
         let f = |u: f64| ((k.p)(u) - x).dot((k.dp)(u));
@@ -85,7 +86,12 @@ fn nearest(k: &Known, x: DVec3, guess: f64) -> f64 {
             break;
         }
     }
-    u
+    // Far off the curve Newton may wander; the grid point is then the answer (to 0.005).
+    if (u - coarse).abs() > 0.01 || !u.is_finite() {
+        coarse
+    } else {
+        u
+    }
 }
 
 fn main() {
