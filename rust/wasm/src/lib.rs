@@ -48,6 +48,9 @@ fn positions(samples: &[Sample]) -> Float64Array {
 impl Velocurve {
     #[wasm_bindgen(constructor)]
     pub fn new() -> Velocurve {
+        // A panic is a bug: in debug builds, report it on the console with its message.
+        #[cfg(debug_assertions)]
+        console_error_panic_hook::set_once();
         Velocurve {
             scene: None,
             curve: None,
