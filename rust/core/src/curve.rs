@@ -188,11 +188,12 @@ impl Curve {
             p -= d;
             let dl = d.length();
             let scale = 1.0 + p.length();
-            // Converged: the step is at rounding level, or (near a singular point, where the
-            // Jacobian is ill-conditioned) it stopped shrinking at a level far below 1e-12.
+            // Converged: Newton converges quadratically, so after a step of 1e-9 the error is
+            // ~κ·1e-18, below rounding. Near a singular point, where the Jacobian is
+            // ill-conditioned, also accept a step that stopped shrinking far below 1e-12.
             let stalled = dl <= 1e-13 * scale && dl > 0.25 * prev;
             prev = dl;
-            if dl <= 4.0 * f64::EPSILON * scale || stalled {
+            if dl <= 1e-9 * scale || stalled {
                 let (_, _, gg, gq) = self.grads(p);
                 let t = gg.cross(gq);
                 let l = t.length();

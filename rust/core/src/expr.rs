@@ -110,6 +110,10 @@ pub enum Op {
 pub struct Expr {
     ops: Vec<Op>,
     params: Vec<f64>,
+    /// `live[i]`: op i contributes to the result (the constants that folding left behind do not).
+    live: Vec<bool>,
+    /// The tape compiled for the current parameter values: what [`Expr::eval_with`] runs.
+    prog: Program,
 }
 
 /// Numbers the tape can be evaluated on: `f64`, [`Jet1`] (value and gradient) and [`Jet2`]
@@ -129,6 +133,12 @@ pub trait Scalar: Copy {
     fn add(a: Self, b: Self) -> Self;
     /// `a - b`.
     fn sub(a: Self, b: Self) -> Self;
+    /// `a + c` for a constant `c`, given the new value `v` = a.value() + c (or c − a with the
+    /// sign flipped by the caller): the derivatives stay. Defaults to the chain rule.
+    #[inline]
+    fn shift(a: Self, v: f64) -> Self {
+        Self::chain1(a, v, 1.0, 0.0)
+    }
 }
 
 impl Scalar for f64 {
@@ -159,6 +169,10 @@ impl Scalar for f64 {
     #[inline]
     fn sub(a: Self, b: Self) -> Self {
         a - b
+    }
+    #[inline]
+    fn shift(_: Self, v: f64) -> Self {
+        v
     }
 }
 
@@ -203,6 +217,10 @@ impl Scalar for Jet1 {
     #[inline]
     fn sub(a: Self, b: Self) -> Self {
         Jet1 { v: a.v - b.v, g: [a.g[0] - b.g[0], a.g[1] - b.g[1], a.g[2] - b.g[2]] }
+    }
+    #[inline]
+    fn shift(a: Self, v: f64) -> Self {
+        Jet1 { v, ..a }
     }
 }
 
@@ -288,6 +306,10 @@ impl Scalar for Jet2 {
             r.h[i] -= b.h[i];
         }
         r
+    }
+    #[inline]
+    fn shift(a: Self, v: f64) -> Self {
+        Jet2 { v, ..a }
     }
 }
 
@@ -409,14 +431,252 @@ fn apply2<T: Scalar>(f: Func2, a: T, b: T) -> T {
     }
 }
 
-#[inline]
+/// `x^n` by binary powering: bit for bit what `f64::powi` computes (compiler-rt's `__powidf2`),
+/// but inlined, so that small constant `n` become a few multiplications and unused derivatives
+/// cost nothing.
+#[inline(always)]
+fn ipow(mut x: f64, n: i32) -> f64 {
+    let mut m = n.unsigned_abs();
+    let mut r = 1.0;
+    loop {
+        if m & 1 != 0 {
+            r *= x;
+        }
+        m >>= 1;
+        if m == 0 {
+            break;
+        }
+        x *= x;
+    }
+    if n < 0 {
+        1.0 / r
+    } else {
+        r
+    }
+}
+
+#[inline(always)]
 fn apply_powi<T: Scalar>(a: T, n: i32) -> T {
     let x = a.value();
-    let v = x.powi(n);
+    let v = ipow(x, n);
     let nf = n as f64;
-    let d1 = if n == 0 { 0.0 } else { nf * x.powi(n - 1) };
-    let d2 = if n == 0 || n == 1 { 0.0 } else { nf * (nf - 1.0) * x.powi(n - 2) };
+    let d1 = if n == 0 { 0.0 } else { nf * ipow(x, n - 1) };
+    let d2 = if n == 0 || n == 1 { 0.0 } else { nf * (nf - 1.0) * ipow(x, n - 2) };
     T::chain1(a, v, d1, d2)
+}
+
+// ---------------------------------------------------------------- compiled program
+
+/// One instruction of a [`Program`]: like [`Op`], but constants (numbers, parameters, the
+/// variables held fixed, and everything computed from them alone) are folded into the
+/// instructions that use them. Operands are indices of earlier instructions.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Ins {
+    Var(u8),
+    PowI(u32, i32),
+    F1(Func1, u32),
+    F2(Func2, u32, u32),
+    /// `f(a, c)` with a constant second argument.
+    F2C(Func2, u32, f64),
+    /// `f(c, b)` with a constant first argument.
+    FC2(Func2, f64, u32),
+}
+
+/// The tape specialised for given parameter values (and optionally fixed variables): only the
+/// instructions that depend on a free variable remain. Evaluates to exactly what the tape
+/// gives, bit for bit, except for the sign of zero derivatives.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct Program {
+    ins: Vec<Ins>,
+    /// The value when no free variable is used (then `ins` is empty).
+    constant: Option<f64>,
+}
+
+/// Where the value of an op of the tape lives while compiling.
+#[derive(Clone, Copy, Debug)]
+enum Slot {
+    Dead,
+    C(f64),
+    R(u32),
+}
+
+impl Program {
+    /// Compile `ops` (with `live` marks) for the parameter values `params`, treating the
+    /// variables with `fixed[i] = Some(v)` as the constant v. `slots` is scratch.
+    fn compile(
+        &mut self,
+        ops: &[Op],
+        live: &[bool],
+        params: &[f64],
+        fixed: [Option<f64>; 3],
+        slots: &mut Vec<Slot>,
+    ) {
+        self.ins.clear();
+        slots.clear();
+        for (op, &alive) in ops.iter().zip(live) {
+            if !alive {
+                slots.push(Slot::Dead);
+                continue;
+            }
+            let slot = |i: u32| slots[i as usize];
+            let mut emit = |ins: Ins| {
+                self.ins.push(ins);
+                Slot::R(self.ins.len() as u32 - 1)
+            };
+            let s = match *op {
+                Op::Const(c) => Slot::C(c),
+                Op::Param(i) => Slot::C(params[i as usize]),
+                Op::Var(v) => match fixed[v as usize] {
+                    Some(c) => Slot::C(c),
+                    None => emit(Ins::Var(v)),
+                },
+                Op::PowI(a, n) => match slot(a) {
+                    Slot::C(x) => Slot::C(apply_powi(x, n)),
+                    Slot::R(r) => emit(Ins::PowI(r, n)),
+                    Slot::Dead => Slot::Dead,
+                },
+                Op::F1(f, a) => match slot(a) {
+                    Slot::C(x) => Slot::C(apply1(f, x)),
+                    Slot::R(r) => emit(Ins::F1(f, r)),
+                    Slot::Dead => Slot::Dead,
+                },
+                Op::F2(f, a, b) => match (slot(a), slot(b)) {
+                    (Slot::C(x), Slot::C(y)) => Slot::C(apply2(f, x, y)),
+                    (Slot::R(r), Slot::C(c)) => emit(Ins::F2C(f, r, c)),
+                    (Slot::C(c), Slot::R(r)) => emit(Ins::FC2(f, c, r)),
+                    (Slot::R(ra), Slot::R(rb)) => emit(Ins::F2(f, ra, rb)),
+                    _ => Slot::Dead,
+                },
+            };
+            slots.push(s);
+        }
+        self.constant = match slots.last() {
+            Some(Slot::C(c)) => Some(*c),
+            _ => None,
+        };
+        if self.constant.is_some() {
+            self.ins.clear();
+        }
+    }
+}
+
+/// `f(a, c)` for a constant `c`.
+#[inline(always)]
+fn apply2c<T: Scalar>(f: Func2, a: T, c: f64) -> T {
+    match f {
+        Func2::Add => T::shift(a, a.value() + c),
+        Func2::Sub => T::shift(a, a.value() - c),
+        _ => {
+            let (v, d, dd) = d_func2(f, a.value(), c);
+            T::chain1(a, v, d[0], dd[0])
+        }
+    }
+}
+
+/// `f(c, b)` for a constant `c`.
+#[inline(always)]
+fn apply2c_rev<T: Scalar>(f: Func2, c: f64, b: T) -> T {
+    match f {
+        Func2::Add => T::shift(b, c + b.value()),
+        Func2::Sub => T::chain1(b, c - b.value(), -1.0, 0.0),
+        _ => {
+            let (v, d, dd) = d_func2(f, c, b.value());
+            T::chain1(b, v, d[1], dd[2])
+        }
+    }
+}
+
+/// One instruction on scalars; `regs` holds the earlier instructions' results.
+#[inline(always)]
+fn exec<T: Scalar>(ins: Ins, regs: &[T], p: [f64; 3]) -> T {
+    match ins {
+        Ins::Var(i) => T::var(i as usize, p),
+        Ins::PowI(a, 2) => apply_powi(regs[a as usize], 2),
+        Ins::PowI(a, n) => apply_powi(regs[a as usize], n),
+        Ins::F1(f, a) => apply1(f, regs[a as usize]),
+        Ins::F2(f, a, b) => apply2(f, regs[a as usize], regs[b as usize]),
+        Ins::F2C(f, a, c) => apply2c(f, regs[a as usize], c),
+        Ins::FC2(f, c, b) => apply2c_rev(f, c, regs[b as usize]),
+    }
+}
+
+/// Points per chunk of the batch evaluators: the register file is `LANES` values per
+/// instruction (a few KB for `f64`), so it stays in the L1 cache.
+pub const LANES: usize = 64;
+
+/// `out[i] = f(a[i])` over the lanes.
+#[inline(always)]
+fn lanes1<T: Copy>(out: &mut [T], a: &[T], f: impl Fn(T) -> T) {
+    for (o, &x) in out.iter_mut().zip(a) {
+        *o = f(x);
+    }
+}
+
+/// `out[i] = f(a[i], b[i])` over the lanes.
+#[inline(always)]
+fn lanes2<T: Copy>(out: &mut [T], a: &[T], b: &[T], f: impl Fn(T, T) -> T) {
+    for ((o, &x), &y) in out.iter_mut().zip(a).zip(b) {
+        *o = f(x, y);
+    }
+}
+
+/// Scratch space of the batch evaluators ([`Expr::eval_row`], [`Expr::eval_points`]): the
+/// register file and the row-specialised program. Reuse one per thread of work; nothing is
+/// allocated after the first call of a given size.
+#[derive(Clone, Debug, Default)]
+pub struct Batch<T> {
+    regs: Vec<T>,
+    prog: Program,
+    slots: Vec<Slot>,
+    points: Vec<[f64; 3]>,
+}
+
+/// Run `prog` on up to [`LANES`] points at once: each instruction is decoded once per chunk and
+/// applied to every lane, so the dispatch cost of the interpreter is shared by the lanes and the
+/// lane loops of `f64` compile to straight (often vectorised) arithmetic.
+fn run_lanes<T: Scalar>(prog: &Program, points: &[[f64; 3]], out: &mut [T], regs: &mut Vec<T>) {
+    if let Some(c) = prog.constant {
+        out.fill(T::cst(c));
+        return;
+    }
+    let need = prog.ins.len() * LANES;
+    if regs.len() < need {
+        regs.resize(need, T::cst(0.0));
+    }
+    for (pts, out) in points.chunks(LANES).zip(out.chunks_mut(LANES)) {
+        let n = pts.len();
+        for (k, ins) in prog.ins.iter().enumerate() {
+            let (done, rest) = regs.split_at_mut(k * LANES);
+            let o = &mut rest[..n];
+            let reg = |a: u32| &done[a as usize * LANES..a as usize * LANES + n];
+            match *ins {
+                Ins::Var(v) => {
+                    for (o, p) in o.iter_mut().zip(pts) {
+                        *o = T::var(v as usize, *p);
+                    }
+                }
+                Ins::PowI(a, 2) => lanes1(o, reg(a), |x| apply_powi(x, 2)),
+                Ins::PowI(a, m) => lanes1(o, reg(a), |x| apply_powi(x, m)),
+                Ins::F1(Func1::Sqrt, a) => lanes1(o, reg(a), |x| apply1(Func1::Sqrt, x)),
+                Ins::F1(Func1::Neg, a) => lanes1(o, reg(a), |x| apply1(Func1::Neg, x)),
+                Ins::F1(f, a) => lanes1(o, reg(a), |x| apply1(f, x)),
+                Ins::F2(Func2::Add, a, b) => lanes2(o, reg(a), reg(b), T::add),
+                Ins::F2(Func2::Sub, a, b) => lanes2(o, reg(a), reg(b), T::sub),
+                Ins::F2(Func2::Mul, a, b) => lanes2(o, reg(a), reg(b), |x, y| apply2(Func2::Mul, x, y)),
+                Ins::F2(f, a, b) => lanes2(o, reg(a), reg(b), |x, y| apply2(f, x, y)),
+                Ins::F2C(Func2::Add, a, c) => lanes1(o, reg(a), |x| apply2c(Func2::Add, x, c)),
+                Ins::F2C(Func2::Sub, a, c) => lanes1(o, reg(a), |x| apply2c(Func2::Sub, x, c)),
+                Ins::F2C(Func2::Mul, a, c) => lanes1(o, reg(a), |x| apply2c(Func2::Mul, x, c)),
+                Ins::F2C(f, a, c) => lanes1(o, reg(a), |x| apply2c(f, x, c)),
+                Ins::FC2(Func2::Add, c, b) => lanes1(o, reg(b), |x| apply2c_rev(Func2::Add, c, x)),
+                Ins::FC2(Func2::Sub, c, b) => lanes1(o, reg(b), |x| apply2c_rev(Func2::Sub, c, x)),
+                Ins::FC2(Func2::Mul, c, b) => lanes1(o, reg(b), |x| apply2c_rev(Func2::Mul, c, x)),
+                Ins::FC2(f, c, b) => lanes1(o, reg(b), |x| apply2c_rev(f, c, x)),
+            }
+        }
+        let last = (prog.ins.len() - 1) * LANES;
+        out.copy_from_slice(&regs[last..last + n]);
+    }
 }
 
 impl Expr {
@@ -440,13 +700,38 @@ impl Expr {
             return Err(ExprError { message: format!("unexpected {}", t.kind.describe()), column: t.col });
         }
         let ops = p.ops;
-        Ok(Expr { ops, params: params.iter().map(|&(_, v)| v).collect() })
+        let mut live = vec![false; ops.len()];
+        live[ops.len() - 1] = true;
+        for i in (0..ops.len()).rev() {
+            if !live[i] {
+                continue;
+            }
+            match ops[i] {
+                Op::PowI(a, _) | Op::F1(_, a) => live[a as usize] = true,
+                Op::F2(_, a, b) => {
+                    live[a as usize] = true;
+                    live[b as usize] = true;
+                }
+                _ => {}
+            }
+        }
+        let mut e =
+            Expr { ops, params: params.iter().map(|&(_, v)| v).collect(), live, prog: Program::default() };
+        e.compile();
+        Ok(e)
+    }
+
+    fn compile(&mut self) {
+        let mut prog = std::mem::take(&mut self.prog);
+        prog.compile(&self.ops, &self.live, &self.params, [None; 3], &mut Vec::new());
+        self.prog = prog;
     }
 
     /// Set the value of parameter `i` (its index in the list given to [`Expr::parse`]).
     pub fn set_param(&mut self, i: usize, value: f64) {
         if let Some(p) = self.params.get_mut(i) {
             *p = value;
+            self.compile();
         }
     }
 
@@ -461,20 +746,43 @@ impl Expr {
     }
 
     /// Evaluate on any [`Scalar`], using `regs` as the register file (resized once, then reused).
+    ///
+    /// Runs the tape compiled for the current parameters: constants and everything computed
+    /// from parameters alone are folded, so only the instructions that depend on x, y or z run.
     pub fn eval_with<T: Scalar>(&self, p: [f64; 3], regs: &mut Vec<T>) -> T {
-        regs.clear();
-        for op in &self.ops {
-            let r = match *op {
-                Op::Const(c) => T::cst(c),
-                Op::Var(i) => T::var(i as usize, p),
-                Op::Param(i) => T::cst(self.params[i as usize]),
-                Op::PowI(a, n) => apply_powi(regs[a as usize], n),
-                Op::F1(f, a) => apply1(f, regs[a as usize]),
-                Op::F2(f, a, b) => apply2(f, regs[a as usize], regs[b as usize]),
-            };
-            regs.push(r);
+        let ins = &self.prog.ins;
+        if let Some(c) = self.prog.constant {
+            return T::cst(c);
         }
-        regs[regs.len() - 1]
+        if regs.len() < ins.len() {
+            regs.resize(ins.len(), T::cst(0.0));
+        }
+        let regs = &mut regs[..ins.len()];
+        for (k, &i) in ins.iter().enumerate() {
+            let (done, rest) = regs.split_at_mut(k);
+            rest[0] = exec(i, done, p);
+        }
+        regs[ins.len() - 1]
+    }
+
+    /// Values along one grid row, `out[i]` = f(x0 + i·dx, y, z): the same numbers, bit for bit,
+    /// as [`Expr::eval`] at each point, computed in batches of [`LANES`] points. The tape is
+    /// first specialised to the row (everything that depends only on y, z and the parameters
+    /// is computed once), so a row costs a fraction of `out.len()` single evaluations. This is
+    /// what meshing spends its time on.
+    pub fn eval_row(&self, x0: f64, dx: f64, y: f64, z: f64, out: &mut [f64], batch: &mut Batch<f64>) {
+        let Batch { regs, prog, slots, points } = batch;
+        prog.compile(&self.ops, &self.live, &self.params, [None, Some(y), Some(z)], slots);
+        points.clear();
+        points.extend((0..out.len()).map(|i| [x0 + dx * i as f64, y, z]));
+        run_lanes(prog, points, out, regs);
+    }
+
+    /// [`Expr::eval_with`] at many points (values, or jets with `T` = [`Jet1`], [`Jet2`]), in
+    /// batches of [`LANES`] points: the same numbers, faster.
+    pub fn eval_points<T: Scalar>(&self, points: &[[f64; 3]], out: &mut [T], batch: &mut Batch<T>) {
+        assert_eq!(points.len(), out.len(), "eval_points: one output per point");
+        run_lanes(&self.prog, points, out, &mut batch.regs);
     }
 
     /// The value at `p`.
@@ -671,7 +979,7 @@ impl Parser<'_> {
                 (Some(x), Some(y)) => Some(d_func2(f, x, y).0),
                 _ => None,
             },
-            Op::PowI(a, n) => self.konst(a).map(|x| x.powi(n)),
+            Op::PowI(a, n) => self.konst(a).map(|x| ipow(x, n)),
             _ => None,
         };
         let op = match folded {
@@ -960,6 +1268,72 @@ mod tests {
         assert_eq!(ex.eval([3.0, 0.0, 0.0], &mut Vec::new()), 0.5);
         assert!(!ex.is_constant());
         assert!(Expr::parse("r + 1", &[("r", 1.0)]).unwrap().is_constant());
+    }
+
+    const BATCH_CASES: [&str; 9] = [
+        "(sqrt(x^2 + y^2) - R)^2 + z^2 - r^2",
+        "z - 0.3*x - 0.1",
+        "x^2*y + sin(x*z) - cos(y)^3 + x^-3 + 2^x",
+        "tan(0.3*x) + asin(0.2*y) + acos(0.3*z) + atan(x*y) + sinh(x) * cosh(y) + tanh(z*x)",
+        "ln(2 + x^2) + log10(3 + y*z) + sqrt(4 + x*y*z) + abs(x - 5) + exp(x - y)",
+        "atan2(y + 0.1, x + 2) + x / (3 + y^2) + pow(1.5 + x^2, 0.7 + z) + 1/x - r/y",
+        "max(x, 2*y) + min(z, -x) + min(R, x) + max(y, r) + r - x + (R*r)^2 * y",
+        "y^2 + z - R",
+        "sqrt(x)",
+    ];
+
+    /// The row evaluator gives exactly the single-point values, including NaN outside the domain.
+    #[test]
+    fn rows_match_single_points_bit_for_bit() {
+        for s in BATCH_CASES {
+            let ex = Expr::parse(s, &[("R", 1.0), ("r", 0.4)]).unwrap();
+            let mut batch = Batch::default();
+            for &(y, z) in &[(0.3, -0.2), (0.0, 0.0), (-1.25, 0.7)] {
+                let (x0, dx) = (-1.5, 3.0 / 150.0);
+                let mut row = vec![0.0; 151];
+                ex.eval_row(x0, dx, y, z, &mut row, &mut batch);
+                for (i, v) in row.iter().enumerate() {
+                    let w = ex.eval([x0 + dx * i as f64, y, z], &mut Vec::new());
+                    assert!(
+                        v.to_bits() == w.to_bits() || (v.is_nan() && w.is_nan()),
+                        "{s} at {i}: {v} vs {w}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// The batch evaluator of jets gives the single-point jets.
+    #[test]
+    fn batches_of_jets_match_single_points() {
+        for s in BATCH_CASES {
+            let ex = Expr::parse(s, &[("R", 1.0), ("r", 0.4)]).unwrap();
+            let pts: Vec<[f64; 3]> = (0..150)
+                .map(|i| [0.37 + 0.01 * i as f64, -0.61 + 0.003 * i as f64, 0.83 - 0.002 * i as f64])
+                .collect();
+            let mut j1 = vec![Jet1::default(); pts.len()];
+            let mut j2 = vec![Jet2::default(); pts.len()];
+            ex.eval_points(&pts, &mut j1, &mut Batch::default());
+            ex.eval_points(&pts, &mut j2, &mut Batch::default());
+            let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
+            for (i, p) in pts.iter().enumerate() {
+                let a = ex.eval_jet1(*p, &mut Vec::new());
+                let b = ex.eval_jet2(*p, &mut Vec::new());
+                assert!(same(a.v, j1[i].v) && (0..3).all(|k| same(a.g[k], j1[i].g[k])), "{s}: jet1 at {i}");
+                assert!(same(b.v, j2[i].v) && (0..6).all(|k| same(b.h[k], j2[i].h[k])), "{s}: jet2 at {i}");
+            }
+        }
+    }
+
+    /// Changing a parameter recompiles: the folded constants follow.
+    #[test]
+    fn folded_parameters_follow_set_param() {
+        let mut ex = Expr::parse("x + r^2 + sin(r)", &[("r", 1.0)]).unwrap();
+        ex.set_param(0, 2.0);
+        assert_eq!(ex.eval([1.0, 0.0, 0.0], &mut Vec::new()), 1.0 + 4.0 + 2f64.sin());
+        let mut row = [0.0; 3];
+        ex.eval_row(0.0, 1.0, 0.0, 0.0, &mut row, &mut Batch::default());
+        assert_eq!(row, [0.0, 1.0, 2.0].map(|x| x + 4.0 + 2f64.sin()));
     }
 
     #[test]

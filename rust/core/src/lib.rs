@@ -18,6 +18,7 @@
 //!
 //! Everything is `f64` on glam's `DVec3`; errors are [`Error`] values with one-line messages.
 
+pub mod bench;
 pub mod bvh;
 pub mod curve;
 pub mod error;

@@ -6,6 +6,7 @@
 //! ∇f/|∇f| of the expression at each vertex rather than the grid's finite differences.
 //! Output is packed to `f32` once, here, at the boundary to the renderer.
 
+use crate::expr::{Batch, Jet1};
 use crate::surface::Surface;
 use crate::Error;
 use fast_surface_nets::ndshape::{RuntimeShape, Shape};
@@ -31,7 +32,11 @@ pub struct Mesh {
 pub struct Mesher {
     field: Vec<f32>,
     buffer: SurfaceNetsBuffer,
-    regs: Vec<f64>,
+    row: Vec<f64>,
+    batch: Batch<f64>,
+    points: Vec<[f64; 3]>,
+    jets: Vec<Jet1>,
+    jet_batch: Batch<Jet1>,
 }
 
 impl Mesher {
@@ -50,34 +55,44 @@ impl Mesher {
         self.field.clear();
         self.field.resize(shape.usize(), 0.0);
         let expr = surface.expr();
-        // Linearisation order of ndshape: x fastest, then y, then z.
-        let mut i = 0;
-        for z in 0..n {
-            for y in 0..n {
-                for x in 0..n {
-                    let p = lo + step * DVec3::new(x as f64, y as f64, z as f64);
-                    let v = expr.eval(p.to_array(), &mut self.regs);
-                    // Non-finite values (outside the domain of sqrt, ln, …) count as "outside".
-                    self.field[i] = if v.is_finite() { (v as f32).clamp(-1e30, 1e30) } else { 1e30 };
-                    i += 1;
-                }
+        // Linearisation order of ndshape: x fastest, then y, then z. One grid row (x = 0..n at
+        // fixed y, z) at a time: the row evaluator shares the tape's dispatch among the row's
+        // points and computes what depends only on y and z once per row.
+        self.row.resize(n as usize, 0.0);
+        for (r, row_out) in self.field.chunks_exact_mut(n as usize).enumerate() {
+            let (y, z) = ((r % n as usize) as f64, (r / n as usize) as f64);
+            let py = lo.y + step.y * y;
+            let pz = lo.z + step.z * z;
+            expr.eval_row(lo.x, step.x, py, pz, &mut self.row, &mut self.batch);
+            for (f, &v) in row_out.iter_mut().zip(&self.row) {
+                // Non-finite values (outside the domain of sqrt, ln, …) count as "outside".
+                *f = if v.is_finite() { (v as f32).clamp(-1e30, 1e30) } else { 1e30 };
             }
         }
         surface_nets(&self.field, &shape, [0; 3], [n - 1; 3], &mut self.buffer);
+        // Exact normals: the gradient at every vertex, in batches.
+        self.points.clear();
+        self.points.extend(
+            self.buffer
+                .positions
+                .iter()
+                .map(|pg| (lo + step * DVec3::new(pg[0] as f64, pg[1] as f64, pg[2] as f64)).to_array()),
+        );
+        self.jets.resize(self.points.len(), Jet1::default());
+        expr.eval_points(&self.points, &mut self.jets, &mut self.jet_batch);
         let mut mesh = Mesh {
-            positions: Vec::with_capacity(self.buffer.positions.len() * 3),
-            normals: Vec::with_capacity(self.buffer.positions.len() * 3),
+            positions: Vec::with_capacity(self.points.len() * 3),
+            normals: Vec::with_capacity(self.points.len() * 3),
             indices: self.buffer.indices.clone(),
         };
-        for (pg, ng) in self.buffer.positions.iter().zip(&self.buffer.normals) {
-            let p = lo + step * DVec3::new(pg[0] as f64, pg[1] as f64, pg[2] as f64);
-            let (_, g) = surface.grad(p);
+        for ((p, j), ng) in self.points.iter().zip(&self.jets).zip(&self.buffer.normals) {
+            let g = DVec3::from_array(j.g);
             let nrm = if g.is_finite() && g.length_squared() > 0.0 {
                 g.normalize()
             } else {
                 DVec3::new(ng[0] as f64, ng[1] as f64, ng[2] as f64).normalize_or_zero()
             };
-            mesh.positions.extend_from_slice(&[p.x as f32, p.y as f32, p.z as f32]);
+            mesh.positions.extend_from_slice(&[p[0] as f32, p[1] as f32, p[2] as f32]);
             mesh.normals.extend_from_slice(&[nrm.x as f32, nrm.y as f32, nrm.z as f32]);
         }
         Ok(mesh)

@@ -17,15 +17,15 @@
 //!    point p(σ) solves g = 0, q = 0, n·(x − p) = σ: Newton on three equations whose Jacobian
 //!    rows ∇g, ∇q, n are well conditioned while the curve turns less than 90° from n.
 //! 2. Along the curve ds/dσ = 1/|k(p(σ))·n|, so the arc length is S(σ) = ∫₀^σ dσ'/|k·n|.
-//!    We integrate it with 6-point Gauss–Legendre, exact to ~(κh)¹² — far below rounding for
-//!    the substep lengths used.
+//!    We integrate it with 3-, 4- or 6-point Gauss–Legendre chosen by κh (see [`rule`]), each
+//!    keeping the relative error below ~1e-15 for its range of substep lengths.
 //! 3. Solve S(σ) = h for σ by one Newton step with a second-order correction, starting from
 //!    σ₀ = h − κ²h³/6 (the chord of a circle); the quadrature is redone only if the first guess
 //!    was far off.
 //!
 //! Substeps are limited to κh ≤ 0.3 (κ = |c| at the substep's start, eq. 5) and to a maximum
 //! length fitted to the scene; a substep whose end tangent turns by more than 45° is halved.
-//! Each substep costs one Hessian evaluation (for c) and about 7 plane solves of 3 to 4 Newton
+//! Each substep costs one Hessian evaluation (for c) and 4 to 8 plane solves of 2 to 3 Newton
 //! iterations on gradients. The position error per substep is at rounding level (~1e-16), so
 //! after thousands of frames it stays well under 1e-10 (see the README's Accuracy table).
 //!
@@ -125,23 +125,29 @@ pub struct MarchState {
     pub orient: f64,
 }
 
-/// Gauss–Legendre nodes and weights on [−1, 1], 6 points.
-const GL_X: [f64; 6] = [
-    -0.932_469_514_203_152,
-    -0.661_209_386_466_264_5,
-    -0.238_619_186_083_196_9,
-    0.238_619_186_083_196_9,
-    0.661_209_386_466_264_5,
-    0.932_469_514_203_152,
+/// Gauss–Legendre nodes (positive half) and weights on [−1, 1], for 3, 4 and 6 points.
+const GL3: [(f64, f64); 2] =
+    [(0.0, 0.888_888_888_888_888_9), (0.774_596_669_241_483_4, 0.555_555_555_555_555_6)];
+const GL4: [(f64, f64); 2] =
+    [(0.339_981_043_584_856_3, 0.652_145_154_862_546_1), (0.861_136_311_594_052_6, 0.347_854_845_137_453_9)];
+const GL6: [(f64, f64); 3] = [
+    (0.238_619_186_083_196_9, 0.467_913_934_572_691),
+    (0.661_209_386_466_264_5, 0.360_761_573_048_138_6),
+    (0.932_469_514_203_152, 0.171_324_492_379_170_4),
 ];
-const GL_W: [f64; 6] = [
-    0.171_324_492_379_170_4,
-    0.360_761_573_048_138_6,
-    0.467_913_934_572_691,
-    0.467_913_934_572_691,
-    0.360_761_573_048_138_6,
-    0.171_324_492_379_170_4,
-];
+
+/// The Gauss–Legendre rule for a substep with κh = `kh`: the m-point rule's error on
+/// S(σ) = ∫ dσ/|k·n| is about c_m (κh)^{2m} h, so 3 points suffice below κh = 0.003, 4 below
+/// 0.06 and 6 up to the substep limit 0.3, each keeping the relative error under ~1e-15.
+fn rule(kh: f64) -> (&'static [(f64, f64)], bool) {
+    if kh <= 0.003 {
+        (&GL3, true)
+    } else if kh <= 0.06 {
+        (&GL4, false)
+    } else {
+        (&GL6, false)
+    }
+}
 
 /// The sequences may travel at most this many times the longest substep in all.
 pub const MAX_TRAVEL_STEPS: f64 = 1e5;
@@ -242,18 +248,24 @@ impl<'a> Marcher<'a> {
         Err(Error::new(format!("gave up after {MAX_SUBSTEPS} substeps advancing from {}", fmt_point(st.p))))
     }
 
-    /// S(σ) = ∫₀^σ dσ'/|k·n| by Gauss–Legendre, with the plane solves seeded from `pa`.
+    /// S(σ) = ∫₀^σ dσ'/|k·n| by Gauss–Legendre (see [`rule`]), with the plane solves seeded
+    /// from the second-order Taylor predictor pa + σn + ½σ²c.
     fn arc(&self, pa: DVec3, n: DVec3, c: DVec3, sigma: f64) -> Option<f64> {
-        let mut sum = 0.0;
-        for (x, w) in GL_X.iter().zip(GL_W) {
+        let (nodes, has_centre) = rule(sigma.abs() * c.length());
+        let node = |x: f64| -> Option<f64> {
             let si = 0.5 * sigma * (1.0 + x);
             let guess = pa + si * n + 0.5 * si * si * c;
             let (_, k) = self.curve.solve_on_plane(guess, pa, n, si)?;
             let kn = k.dot(n).abs();
-            if !(kn > 0.2) {
-                return None;
+            (kn > 0.2).then(|| 1.0 / kn)
+        };
+        let mut sum = 0.0;
+        for (i, &(x, w)) in nodes.iter().enumerate() {
+            if has_centre && i == 0 {
+                sum += w * node(0.0)?;
+            } else {
+                sum += w * (node(-x)? + node(x)?);
             }
-            sum += w / kn;
         }
         Some(0.5 * sigma * sum)
     }

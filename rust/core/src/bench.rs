@@ -1,0 +1,395 @@
+//! Benchmark kernels: the work the page asks of the core, cut into pieces that can be timed.
+//!
+//! The same kernels run natively (`cargo run --release -p velocurve-cli --example bench`) and
+//! in the browser through the wasm layer, so the two measure the same code; `bench/run.mjs`
+//! times both and a plain-JavaScript baseline in one run (see `bench/README.md`).
+//!
+//! Every kernel works on one scene, [`SCENE_JSON`]: the torus preset cut by a tilted plane,
+//! 240 frames (60 fps, 4 s). [`Bench::run`] runs a kernel once and returns a checksum (a finite
+//! number that depends on every result, so that nothing is optimised away and the layers can
+//! be compared); [`Bench::kernels`] says how many units (points, samples, meshes, …) one run
+//! handles, so that times can be given per unit.
+//!
+//! | kernel | one run |
+//! |---|---|
+//! | `expr_value` | g at every point of a lattice ([`Expr::eval`]) |
+//! | `expr_jet2` | g, ∇g and the Hessian at the same points ([`Expr::eval_jet2`]) |
+//! | `sample_exact` | the exact velocity sequence: arc length s(tₙ) per frame ([`Marcher`]) |
+//! | `sample_linear` | the linear sequence: equal arc-length steps ([`Marcher`]) |
+//! | `sample_taylor` | eq. (10) per frame, as [`crate::sampler`] does for `taylor` |
+//! | `mesh_64`, `mesh_128` | one surface (g) meshed at 64³ / 128³ cells ([`Mesher`]) |
+//! | `ik` | the arm solved for both sequences ([`solve_sequence`]) |
+//! | `full_64`, `full_96` | a full recompute after a parameter change, as the page's worker does it: parse and validate the scene, sample both sequences, the method-error readout, the arm for both, both surfaces meshed, the curve traced (`trace_all` + `trace_component`) |
+
+use crate::curve::{Curve, SINGULAR_SIGMA};
+use crate::expr::{Expr, Jet2};
+use crate::ik::{solve_sequence, ArmConfig, Target};
+use crate::mesh::Mesher;
+use crate::sampler::{compare, MarchState, Marcher};
+use crate::scene::Scene;
+use crate::trace::{trace_all, trace_component};
+use crate::Error;
+use glam::DVec3;
+use serde_json::{json, Value};
+
+/// The benchmark scene: the torus preset, cut by a tilted plane, 240 frames.
+pub const SCENE_JSON: &str = r#"{
+  "version": 1,
+  "surfaces": { "g": "(sqrt(x^2 + y^2) - R)^2 + z^2 - r^2", "q": "z - 0.3*x - 0.1" },
+  "params": { "R": 1, "r": 0.4 },
+  "start": [1, 0, 0.4],
+  "speed": {
+    "interp": "kochanek-bartels",
+    "knots": [[0, 0.8, 0, 0, 0], [2, 2.2, 0.3, 0, 0], [4, 0.8, 0, 0, 0]]
+  },
+  "fps": 60,
+  "duration": 4,
+  "method": "exact",
+  "bounds": [[-1.5, -1.5, -0.75], [1.5, 1.5, 0.75]],
+  "resolution": 64
+}"#;
+
+/// Chord tolerance of the traced curve relative to the box diagonal, and the seed grid of
+/// `trace_all`: the values the wasm layer's `traceCurve` uses.
+pub const TRACE_TOL: f64 = 2e-5;
+pub const TRACE_GRID: u32 = 20;
+
+/// Problem sizes of one benchmark run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sizes {
+    /// Cells per axis of the lattice whose centres the expression kernels evaluate (lattice³
+    /// points).
+    pub lattice: usize,
+    /// Resolutions of the two `mesh_*` kernels.
+    pub mesh: [u32; 2],
+    /// Resolutions of the two `full_*` kernels.
+    pub full: [u32; 2],
+    /// Frames per second and duration of the sequences (fps · duration frames).
+    pub fps: f64,
+    pub duration: f64,
+}
+
+impl Sizes {
+    /// The sizes of the real benchmark.
+    pub const FULL: Sizes = Sizes { lattice: 47, mesh: [64, 128], full: [64, 96], fps: 60.0, duration: 4.0 };
+    /// Tiny sizes for the smoke test (every kernel runs, in milliseconds).
+    pub const SMOKE: Sizes = Sizes { lattice: 8, mesh: [8, 12], full: [8, 10], fps: 10.0, duration: 1.0 };
+}
+
+/// One kernel: its name, the unit it is timed per and how many units one run handles.
+#[derive(Clone, Debug, PartialEq)]
+pub struct KernelInfo {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub count: usize,
+    /// The problem size: points, frames per sequence, or mesh resolution (smaller in smoke
+    /// runs than the name says).
+    pub size: u32,
+}
+
+/// The prepared state of every kernel (scene, curve, targets, buffers).
+pub struct Bench {
+    sizes: Sizes,
+    scene: Scene,
+    curve: Curve,
+    /// The scene text with r = 0.40 and r = 0.41: a "parameter change" per full recompute.
+    variants: [String; 2],
+    flip: usize,
+    points: Vec<[f64; 3]>,
+    regs0: Vec<f64>,
+    regs2: Vec<Jet2>,
+    mesher: Mesher,
+    start: MarchState,
+    /// (t, s, v, v̇) per frame of the velocity and linear sequences.
+    vel_targets: Vec<(f64, f64, f64, f64)>,
+    lin_targets: Vec<f64>,
+    arm: ArmConfig,
+    ik_targets: [Vec<Target>; 2],
+}
+
+/// A finite checksum of a point (NaN would make every later sum NaN; keep it visible instead).
+fn sum3(p: DVec3) -> f64 {
+    p.x + 2.0 * p.y + 3.0 * p.z
+}
+
+impl Bench {
+    /// Prepare every kernel for the given sizes.
+    pub fn new(sizes: Sizes) -> Result<Bench, Error> {
+        let mut v: Value = serde_json::from_str(SCENE_JSON).map_err(|e| Error::new(e.to_string()))?;
+        v["fps"] = json!(sizes.fps);
+        v["duration"] = json!(sizes.duration);
+        let variants = [0.40, 0.41].map(|r| {
+            let mut w = v.clone();
+            w["params"]["r"] = json!(r);
+            w.to_string()
+        });
+        let scene = Scene::from_json_str(&variants[0])?;
+        let curve = scene.curve()?;
+
+        // Cell centres of an n³ lattice over the bounds (never on the z axis, where the torus'
+        // sqrt(x² + y²) has no derivative).
+        let n = sizes.lattice.max(1);
+        let (lo, hi) = (scene.bounds[0], scene.bounds[1]);
+        let step = (hi - lo) / n as f64;
+        let mut points = Vec::with_capacity(n * n * n);
+        for k in 0..n {
+            for j in 0..n {
+                for i in 0..n {
+                    let c = DVec3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5);
+                    points.push((lo + step * c).to_array());
+                }
+            }
+        }
+
+        let m = Marcher::new(&curve, scene.max_step());
+        let start = m.start(scene.start, scene.reverse)?;
+        let frames = scene.timing().frames();
+        let s0 = scene.speed.s(0.0);
+        let vel_targets: Vec<(f64, f64, f64, f64)> = (0..=frames)
+            .map(|i| {
+                let t = i as f64 / scene.fps;
+                let e = scene.speed.eval(t);
+                (t, e.s - s0, e.v, e.vdot)
+            })
+            .collect();
+        let length = scene.speed.s(scene.duration) - s0;
+        let lin_targets: Vec<f64> =
+            (0..=frames).map(|i| if frames == 0 { 0.0 } else { length * i as f64 / frames as f64 }).collect();
+
+        let sampling = scene.sample_with(&curve, scene.method)?;
+        let arms = scene.arm_poses(&curve, &sampling);
+        let targets = |seq: &[crate::Sample]| -> Vec<Target> {
+            seq.iter()
+                .map(|s| {
+                    let f = curve.frame(s.p);
+                    Target { p: s.p, k: s.k, c: if f.c.is_finite() { f.c } else { DVec3::ZERO } }
+                })
+                .collect()
+        };
+        let ik_targets = [targets(&sampling.velocity), targets(&sampling.linear)];
+
+        Ok(Bench {
+            sizes,
+            scene,
+            curve,
+            variants,
+            flip: 0,
+            points,
+            regs0: Vec::new(),
+            regs2: Vec::new(),
+            mesher: Mesher::default(),
+            start,
+            vel_targets,
+            lin_targets,
+            arm: arms.config,
+            ik_targets,
+        })
+    }
+
+    /// The kernels in run order, with their units per run.
+    pub fn kernels(&self) -> Vec<KernelInfo> {
+        let pts = self.points.len();
+        let frames = self.vel_targets.len();
+        let k = |name, unit, count, size| KernelInfo { name, unit, count, size };
+        let [m0, m1] = self.sizes.mesh;
+        let [f0, f1] = self.sizes.full;
+        vec![
+            k("expr_value", "point", pts, pts as u32),
+            k("expr_jet2", "point", pts, pts as u32),
+            k("sample_exact", "sample", frames, frames as u32),
+            k("sample_linear", "sample", frames, frames as u32),
+            k("sample_taylor", "sample", frames, frames as u32),
+            k("mesh_64", "mesh", 1, m0),
+            k("mesh_128", "mesh", 1, m1),
+            k("ik", "frame", 2 * frames, frames as u32),
+            k("full_64", "recompute", 1, f0),
+            k("full_96", "recompute", 1, f1),
+        ]
+    }
+
+    /// The sizes and scene, as JSON, for the JavaScript baseline (which must do the same work).
+    pub fn spec_json(&self) -> String {
+        json!({
+            "scene": serde_json::from_str::<Value>(&self.variants[0]).unwrap_or(Value::Null),
+            "lattice": self.sizes.lattice,
+            "mesh": self.sizes.mesh,
+            "full": self.sizes.full,
+            "maxStep": self.scene.max_step(),
+            "start": self.start.p.to_array(),
+            "startTangent": self.start.t.to_array(),
+            "velTargets": self.vel_targets.iter().map(|t| t.1).collect::<Vec<f64>>(),
+            "linTargets": self.lin_targets,
+            "kernels": self.kernels().iter().map(|k| json!({
+                "name": k.name, "unit": k.unit, "count": k.count, "size": k.size
+            })).collect::<Vec<Value>>(),
+        })
+        .to_string()
+    }
+
+    /// Run kernel `name` once; returns its checksum.
+    pub fn run(&mut self, name: &str) -> Result<f64, Error> {
+        match name {
+            "expr_value" => Ok(self.expr_value()),
+            "expr_jet2" => Ok(self.expr_jet2()),
+            "sample_exact" => self.sample_exact(),
+            "sample_linear" => self.sample_linear(),
+            "sample_taylor" => self.sample_taylor(),
+            "mesh_64" => self.mesh(self.sizes.mesh[0]),
+            "mesh_128" => self.mesh(self.sizes.mesh[1]),
+            "ik" => Ok(self.ik()),
+            "full_64" => self.full(self.sizes.full[0]),
+            "full_96" => self.full(self.sizes.full[1]),
+            _ => Err(Error::new(format!("unknown kernel '{name}'"))),
+        }
+    }
+
+    fn expr_value(&mut self) -> f64 {
+        let e: &Expr = self.curve.g.expr();
+        let mut sum = 0.0;
+        for p in &self.points {
+            sum += e.eval(*p, &mut self.regs0);
+        }
+        sum
+    }
+
+    fn expr_jet2(&mut self) -> f64 {
+        let e: &Expr = self.curve.g.expr();
+        let mut sum = 0.0;
+        for p in &self.points {
+            let j = e.eval_jet2(*p, &mut self.regs2);
+            sum += j.v + j.g[0] + j.g[1] + j.g[2] + j.h.iter().sum::<f64>();
+        }
+        sum
+    }
+
+    /// March from the start through the arc lengths `targets`, calling `f` with each sample's
+    /// position and residual: what the sampler's exact method does per sample.
+    fn march(&self, targets: impl Iterator<Item = f64>, mut f: impl FnMut(DVec3, f64)) -> Result<(), Error> {
+        let mut m = Marcher::new(&self.curve, self.scene.max_step());
+        let mut st = self.start;
+        let mut s_prev = 0.0;
+        for s in targets {
+            m.advance(&mut st, s - s_prev, s_prev)?;
+            s_prev = s;
+            f(st.p, self.curve.residual(st.p));
+        }
+        Ok(())
+    }
+
+    fn sample_exact(&self) -> Result<f64, Error> {
+        let mut sum = 0.0;
+        self.march(self.vel_targets.iter().map(|t| t.1), |p, r| sum += sum3(p) + r)?;
+        Ok(sum)
+    }
+
+    fn sample_linear(&self) -> Result<f64, Error> {
+        let mut sum = 0.0;
+        self.march(self.lin_targets.iter().copied(), |p, r| sum += sum3(p) + r)?;
+        Ok(sum)
+    }
+
+    /// Positions of the exact velocity samples, x, y, z per frame (a cross-check for the
+    /// JavaScript baseline, which implements the same march).
+    pub fn exact_positions(&self) -> Result<Vec<f64>, Error> {
+        let mut out = Vec::with_capacity(3 * self.vel_targets.len());
+        self.march(self.vel_targets.iter().map(|t| t.1), |p, _| out.extend_from_slice(&p.to_array()))?;
+        Ok(out)
+    }
+
+    /// eq. (10) per frame, the loop of the sampler's `taylor` method: the frame (k, c) at pₙ,
+    /// the step, and the sample's residual.
+    fn sample_taylor(&self) -> Result<f64, Error> {
+        let dt = 1.0 / self.scene.fps;
+        let mut p = self.start.p;
+        let mut d = self.start.t;
+        let mut sum = 0.0;
+        for n in 0..self.vel_targets.len() {
+            if n > 0 {
+                let (_, _, vp, vdp) = self.vel_targets[n - 1];
+                let f = self.curve.frame(p);
+                if !(f.sigma > SINGULAR_SIGMA) {
+                    return Err(Error::new(format!("frame {n}: eq. (10) reached a singular point")));
+                }
+                let k = if f.k.dot(d) >= 0.0 { f.k } else { -f.k };
+                let vt = vp * dt;
+                p += vt * k + 0.5 * vt * vt * f.c + 0.5 * vdp * dt * dt * k;
+                d = k;
+            }
+            sum += sum3(p) + self.curve.residual(p);
+        }
+        Ok(sum)
+    }
+
+    fn mesh(&mut self, resolution: u32) -> Result<f64, Error> {
+        let m = self.mesher.mesh(&self.curve.g, self.scene.bounds, resolution)?;
+        Ok(m.positions.len() as f64
+            + m.indices.len() as f64
+            + m.normals.iter().map(|&x| x as f64).sum::<f64>())
+    }
+
+    fn ik(&self) -> f64 {
+        let mut sum = 0.0;
+        for t in &self.ik_targets {
+            for pose in solve_sequence(&self.arm, t) {
+                sum += sum3(pose.tip) + sum3(pose.elbow);
+            }
+        }
+        sum
+    }
+
+    /// Vertex and triangle counts of the g mesh at the first mesh resolution (a cross-check for
+    /// the JavaScript mesher, which implements the same algorithm).
+    pub fn mesh_counts(&mut self) -> Result<(usize, usize), Error> {
+        let m = self.mesher.mesh(&self.curve.g, self.scene.bounds, self.sizes.mesh[0])?;
+        Ok((m.positions.len() / 3, m.indices.len() / 3))
+    }
+
+    /// A full recompute after a parameter change, as the page's worker does it (`setScene`,
+    /// `meshSurface` twice, `traceCurve` of the wasm layer).
+    fn full(&mut self, resolution: u32) -> Result<f64, Error> {
+        self.flip ^= 1;
+        // setScene: validate, compile, sample both sequences, the error readout, the arm.
+        let scene = Scene::from_json_str(&self.variants[self.flip])?;
+        let curve = scene.curve()?;
+        let sampling = scene.sample_with(&curve, scene.method)?;
+        let errors = compare(&curve, &sampling.velocity, &sampling.velocity, scene.max_step());
+        let arm = scene.arm_poses(&curve, &sampling);
+        // meshSurface(0), meshSurface(1).
+        let mut sum = errors.max_residual;
+        for s in [&curve.g, &curve.q] {
+            let m = self.mesher.mesh(s, scene.bounds, resolution)?;
+            sum += (m.positions.len() + m.indices.len()) as f64;
+        }
+        // traceCurve.
+        let b = scene.bounds;
+        let tol = TRACE_TOL * (b[1] - b[0]).length();
+        let mut all = trace_all(&curve, &b, TRACE_GRID, tol);
+        let active = trace_component(&curve, scene.start, &b, tol)?;
+        let near = (b[1] - b[0]).length() / 30.0;
+        all.retain(|pl| {
+            !pl.points.iter().take(64).any(|q| active.points.iter().any(|a| (*a - *q).length() < near))
+        });
+        sum += (all.len() + active.points.len()) as f64;
+        sum += arm.velocity.iter().chain(&arm.linear).map(|p| sum3(p.tip)).sum::<f64>();
+        Ok(sum)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every kernel runs at the smoke sizes and gives a finite checksum.
+    #[test]
+    fn every_kernel_runs_and_is_finite() {
+        let mut b = Bench::new(Sizes::SMOKE).unwrap();
+        for k in b.kernels() {
+            let c = b.run(k.name).unwrap();
+            assert!(c.is_finite(), "{}: checksum {c}", k.name);
+            assert!(k.count > 0);
+        }
+        assert!(b.run("nope").is_err());
+        let spec: Value = serde_json::from_str(&b.spec_json()).unwrap();
+        assert_eq!(spec["velTargets"].as_array().unwrap().len(), 11);
+    }
+}
