@@ -224,6 +224,9 @@ impl<'a> Marcher<'a> {
                 }
                 h *= 0.5;
             }
+            // A substep this small means the curve ends here (e.g. at the edge of sqrt's domain)
+            // or is singular beyond repair: stop instead of crawling.
+            let ok = ok.filter(|_| h >= 1e-9 * self.max_step);
             let Some((pb, kb)) = ok else {
                 return Err(Error::new(format!(
                     "cannot advance along the curve from {} at arc length {} (the curve ends, \
