@@ -49,3 +49,66 @@ fn meshes_and_traces() {
     assert_eq!(h.trace_curve().map_err(|_| "trace failed").unwrap(), 1);
     assert!(h.component_closed(0));
 }
+
+/// frameData at frame 0 of the fixture: p = (0.8, 0, 0.6), ∇g = 2p, ∇q = e_z, k = (0, −1, 0),
+/// c = (−1.25, 0, 0), and the three eq. (10) terms with v = v̇ = 0.5, T = 1/24.
+#[wasm_bindgen_test]
+fn frame_data_holds_the_eq10_terms() {
+    let mut h = Velocurve::new();
+    h.set_scene(SCENE).map_err(|_| "setScene failed").unwrap();
+    let f = h.frame_data("velocity", 0).map_err(|_| "frameData failed").unwrap().to_vec();
+    assert_eq!(f.len(), 31);
+    let t = 1.0 / 24.0;
+    let want = [
+        0.8,
+        0.0,
+        0.6, // p
+        1.6,
+        0.0,
+        1.2, // ∇g
+        0.0,
+        0.0,
+        1.0, // ∇q
+        0.0,
+        -1.0,
+        0.0, // k
+        -1.25,
+        0.0,
+        0.0, // c
+        0.0,
+        -0.5 * t,
+        0.0, // vT k
+        -0.5 * (0.5 * t) * (0.5 * t) * 1.25,
+        0.0,
+        0.0, // ½ (vT)² c
+        0.0,
+        -0.5 * 0.5 * t * t,
+        0.0, // ½ v̇ T² k
+    ];
+    for (i, (a, b)) in f.iter().zip(want).enumerate() {
+        assert!((a - b).abs() < 1e-14, "component {i}: wanted {b}, got {a}");
+    }
+    // σ = |∇g × ∇q| / (|∇g| |∇q|) = 1.6 / 2: the sine of the angle between the normals.
+    assert!((f[24] - 0.8).abs() < 1e-15, "σ wanted 0.8, got {}", f[24]);
+    assert!(h.frame_data("velocity", 49).is_err());
+}
+
+/// The arm reaches every sample of the fixture, and the BVH has N + 1 frames.
+#[wasm_bindgen_test]
+fn arm_follows_the_samples() {
+    let mut h = Velocurve::new();
+    h.set_scene(SCENE).map_err(|_| "setScene failed").unwrap();
+    let poses = h.arm_poses("velocity").map_err(|_| "armPoses failed").unwrap().to_vec();
+    let p = h.velocity_positions().unwrap().to_vec();
+    assert_eq!(poses.len(), 49 * 14);
+    for n in 0..49 {
+        let tip = &poses[14 * n + 9..14 * n + 12];
+        let d =
+            ((tip[0] - p[3 * n]).powi(2) + (tip[1] - p[3 * n + 1]).powi(2) + (tip[2] - p[3 * n + 2]).powi(2))
+                .sqrt();
+        assert!(d < 1e-9, "frame {n}: tip {d} from the target");
+        assert_eq!(poses[14 * n + 12], 1.0, "frame {n} unreached");
+    }
+    let bvh = h.bvh("velocity").map_err(|_| "bvh failed").unwrap();
+    assert!(bvh.contains("Frames: 49\n"));
+}
