@@ -19,5 +19,5 @@ for t in expr scene; do
   mkdir -p "rust/fuzz/corpus/$t"
   echo "fuzz: $t for $secs s"
   cargo +nightly fuzz run --fuzz-dir rust/fuzz "$t" "rust/fuzz/corpus/$t" "$seeds/$t" -- \
-    -max_total_time="$secs" -max_len=4096 -timeout=5 -rss_limit_mb=2048
+    -max_total_time="$secs" -max_len=4096 -timeout=10 -rss_limit_mb=2048
 done

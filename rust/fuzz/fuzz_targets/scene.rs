@@ -13,8 +13,16 @@ fuzz_target!(|data: &[u8]| {
             return;
         }
     };
-    // Keep each run short: the fuzzer explores the validator, not long animations.
-    if scene.duration * scene.fps > 2000.0 {
+    // Keep each run short: the fuzzer explores the validator and the numerics, not long
+    // animations (a legitimately long scene can take a second natively, 5 s under ASan).
+    let frames = scene.timing().frames();
+    if frames > 2000 {
+        return;
+    }
+    let travel: f64 = (0..frames)
+        .map(|n| (scene.speed.s((n + 1) as f64 / scene.fps) - scene.speed.s(n as f64 / scene.fps)).abs())
+        .sum();
+    if !(travel <= 500.0 * scene.max_step()) {
         return;
     }
     let Ok(curve) = scene.curve() else { return };
