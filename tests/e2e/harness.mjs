@@ -113,3 +113,39 @@ export function shotPath(name) {
   fs.mkdirSync(SHOTS, { recursive: true });
   return path.join(SHOTS, name);
 }
+
+/** The page's read-only state (window.__velocurve.state): scene, positions, frame, … */
+export function pageState(page) {
+  return page.evaluate(() => window.__velocurve.state);
+}
+
+/** The page's recompute counter (body[data-revision]). */
+export async function revision(page) {
+  return Number(await page.evaluate(() => document.body.dataset.revision));
+}
+
+/** Wait until a recompute newer than revision `after` has been handled and nothing is pending. */
+export async function waitForRecompute(page, after, timeout = 30000) {
+  await page.waitForFunction(
+    (r) => Number(document.body.dataset.revision) > r && document.body.dataset.busy === 'false',
+    after,
+    { timeout },
+  );
+}
+
+/** Choose a preset scene in the page and wait until it is drawn. */
+export async function choosePreset(page, name) {
+  const before = await revision(page);
+  await page.getByLabel('Preset', { exact: true }).selectOption(name);
+  await waitForRecompute(page, before);
+}
+
+/** The preset scene files shared by every test layer. */
+export const PRESET_DIR = path.join(ROOT, 'tests/fixtures/presets');
+export function presetNames() {
+  return fs
+    .readdirSync(PRESET_DIR)
+    .filter((f) => f.endsWith('.json'))
+    .map((f) => f.replace(/\.json$/, ''))
+    .sort();
+}

@@ -1,5 +1,7 @@
-// The scene's drawable objects: both surfaces, the traced curve, and the sample markers of each
-// sequence (linear markers only in the left view, velocity markers only in the right one).
+// The scene's drawable objects: both surfaces, the traced curve, the sample markers of each
+// sequence (linear markers only in the left view, velocity markers only in the right one), the
+// start point and the singular points. Buffers grow when a scene needs more room and are
+// otherwise updated in place; a frame change touches two marker instances and nothing else.
 import * as THREE from 'three';
 import { LAYER_LINEAR, LAYER_VELOCITY } from './views.js';
 
@@ -7,11 +9,17 @@ export const COLORS = {
   g: 0x5c6bc0,
   q: 0x26a69a,
   curve: 0xffffff,
-  curveOther: 0x8a8f98,
+  curveOther: 0x7d838c,
   linear: 0x4fc3f7,
   velocity: 0xffb74d,
   current: 0xff4081,
+  unreached: 0xe53935,
+  singular: 0xffee58,
+  start: 0xffffff,
 };
+
+const MAX_COMPONENTS = 32;
+const MAX_SINGULAR = 64;
 
 function surfaceMaterial(color) {
   return new THREE.MeshStandardMaterial({
@@ -25,86 +33,224 @@ function surfaceMaterial(color) {
   });
 }
 
+/** Copy flat arrays into `obj`'s geometry, growing it (a new geometry, the old one disposed)
+ * only when they do not fit. `attrs` maps names to [array, itemSize]. */
+function fillGeometry(obj, attrs, index = null) {
+  let geo = obj.geometry;
+  const vertices = attrs.position[0].length / 3;
+  const cap = geo.userData.cap ?? -1;
+  const icap = geo.userData.icap ?? -1;
+  if (vertices > cap || (index && index.length > icap)) {
+    geo.dispose();
+    geo = new THREE.BufferGeometry();
+    const newCap = Math.max(vertices, Math.ceil(1.5 * cap), 64);
+    for (const [name, [, size]] of Object.entries(attrs)) {
+      geo.setAttribute(name, new THREE.BufferAttribute(new Float32Array(newCap * size), size));
+    }
+    geo.userData.cap = newCap;
+    if (index) {
+      const newICap = Math.max(index.length, Math.ceil(1.5 * icap), 64);
+      geo.setIndex(new THREE.BufferAttribute(new Uint32Array(newICap), 1));
+      geo.userData.icap = newICap;
+    }
+    obj.geometry = geo;
+  }
+  for (const [name, [src]] of Object.entries(attrs)) {
+    const a = geo.attributes[name];
+    a.array.set(src);
+    a.clearUpdateRanges();
+    a.addUpdateRange(0, src.length);
+    a.needsUpdate = true;
+  }
+  if (index) {
+    geo.index.array.set(index);
+    geo.index.clearUpdateRanges();
+    geo.index.addUpdateRange(0, index.length);
+    geo.index.needsUpdate = true;
+  }
+  geo.setDrawRange(0, index ? index.length : vertices);
+  geo.boundingSphere = null;
+  geo.boundingBox = null;
+}
+
+function markerMesh(geometry, material, capacity, layer) {
+  const mesh = new THREE.InstancedMesh(geometry, material, capacity);
+  mesh.layers.set(layer);
+  mesh.count = 0;
+  mesh.frustumCulled = false;
+  mesh.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
+  mesh.setColorAt(0, new THREE.Color());
+  return mesh;
+}
+
 export function createObjects(scene) {
   const surfaces = [COLORS.g, COLORS.q].map((c) => {
     const m = new THREE.Mesh(new THREE.BufferGeometry(), surfaceMaterial(c));
     m.renderOrder = 2;
+    m.frustumCulled = false;
     scene.add(m);
     return m;
   });
+
   const curves = new THREE.Group();
   scene.add(curves);
+  const curveMats = [
+    new THREE.LineBasicMaterial({ color: COLORS.curve }),
+    new THREE.LineBasicMaterial({ color: COLORS.curveOther }),
+  ];
+  const lines = [];
+  for (let i = 0; i < MAX_COMPONENTS; i++) {
+    const line = new THREE.Line(new THREE.BufferGeometry(), curveMats[1]);
+    line.renderOrder = 1;
+    line.visible = false;
+    line.frustumCulled = false;
+    curves.add(line);
+    lines.push(line);
+  }
 
-  const markerGeo = new THREE.SphereGeometry(1, 12, 8);
+  const markerGeo = new THREE.SphereGeometry(1, 16, 10);
+  const markerMat = new THREE.MeshStandardMaterial({ roughness: 0.45, metalness: 0.05 });
   const markers = {};
+  const seq = {};
   for (const [name, layer] of [
     ['linear', LAYER_LINEAR],
     ['velocity', LAYER_VELOCITY],
   ]) {
-    const mat = new THREE.MeshStandardMaterial({ color: COLORS[name], roughness: 0.4 });
-    const mesh = new THREE.InstancedMesh(markerGeo, mat, 1);
-    mesh.layers.set(layer);
-    mesh.count = 0;
-    mesh.frustumCulled = false;
-    scene.add(mesh);
-    markers[name] = mesh;
+    markers[name] = markerMesh(markerGeo, markerMat, 256, layer);
+    scene.add(markers[name]);
+    seq[name] = { xyz: new Float64Array(0), unreached: null, current: -1 };
   }
+  let radius = 0.01;
 
-  /** Replace surface `i`'s geometry with flat buffers from the core. */
+  const singular = new THREE.InstancedMesh(
+    new THREE.OctahedronGeometry(1),
+    new THREE.MeshBasicMaterial({ color: COLORS.singular, wireframe: true }),
+    MAX_SINGULAR,
+  );
+  singular.count = 0;
+  singular.frustumCulled = false;
+  scene.add(singular);
+
+  const start = new THREE.Mesh(
+    new THREE.OctahedronGeometry(1),
+    new THREE.MeshBasicMaterial({ color: COLORS.start, wireframe: true }),
+  );
+  scene.add(start);
+
+  /** Replace surface `i`'s triangles with flat buffers from the core. */
   function setSurface(i, positions, normals, indices) {
-    const geo = new THREE.BufferGeometry();
-    geo.setAttribute('position', new THREE.BufferAttribute(positions, 3));
-    geo.setAttribute('normal', new THREE.BufferAttribute(normals, 3));
-    geo.setIndex(new THREE.BufferAttribute(indices, 1));
-    surfaces[i].geometry.dispose();
-    surfaces[i].geometry = geo;
+    fillGeometry(surfaces[i], { position: [positions, 3], normal: [normals, 3] }, indices);
   }
 
-  /** Draw curve components (arrays of Float64Array xyz); component `active` highlighted. */
+  /** Draw curve components (Float64Array xyz each); component `active` highlighted. */
   function setCurves(components, closed, active) {
-    for (const c of curves.children) c.geometry.dispose();
-    curves.clear();
-    components.forEach((pts, i) => {
-      const geo = new THREE.BufferGeometry();
-      geo.setAttribute('position', new THREE.BufferAttribute(Float32Array.from(pts), 3));
-      const mat = new THREE.LineBasicMaterial({
-        color: i === active ? COLORS.curve : COLORS.curveOther,
-      });
-      const line = closed[i] ? new THREE.LineLoop(geo, mat) : new THREE.Line(geo, mat);
-      line.renderOrder = 1;
-      curves.add(line);
+    lines.forEach((line, i) => {
+      const pts = components[i];
+      line.visible = Boolean(pts && pts.length >= 6);
+      if (!line.visible) return;
+      let src = pts;
+      if (closed[i]) {
+        src = new Float64Array(pts.length + 3);
+        src.set(pts);
+        src.set(pts.subarray(0, 3), pts.length);
+      }
+      fillGeometry(line, { position: [src, 3] });
+      line.material = i === active ? curveMats[0] : curveMats[1];
+      line.renderOrder = i === active ? 3 : 1;
     });
   }
 
   const m4 = new THREE.Matrix4();
   const color = new THREE.Color();
-  /** Place one marker per sample (xyz Float64Array); `current` is highlighted. */
-  function setMarkers(name, xyz, radius, current = -1) {
+
+  function placeMarker(name, i, highlighted) {
+    const s = seq[name];
+    const r = highlighted ? radius * 1.7 : radius;
+    const p = s.xyz;
+    m4.makeScale(r, r, r).setPosition(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+    const mesh = markers[name];
+    mesh.setMatrixAt(i, m4);
+    let hex = COLORS[name];
+    if (s.unreached && s.unreached[i]) hex = COLORS.unreached;
+    if (highlighted) hex = s.unreached && s.unreached[i] ? COLORS.unreached : COLORS.current;
+    mesh.setColorAt(i, color.setHex(hex));
+  }
+
+  /** Place one marker per sample of sequence `name` (xyz Float64Array). `unreached`
+   * (Uint8Array or null) marks the frames whose target the arm cannot reach. */
+  function setMarkers(name, xyz, r, unreached = null) {
+    radius = r;
     const n = xyz.length / 3;
     let mesh = markers[name];
     if (mesh.instanceMatrix.count < n) {
-      const bigger = new THREE.InstancedMesh(
-        mesh.geometry,
-        mesh.material,
-        Math.max(n, 2 * mesh.instanceMatrix.count),
-      );
+      const bigger = markerMesh(markerGeo, markerMat, Math.max(n, 2 * mesh.instanceMatrix.count), 0);
       bigger.layers.mask = mesh.layers.mask;
-      bigger.frustumCulled = false;
-      mesh.parent.add(bigger);
-      mesh.parent.remove(mesh);
+      bigger.visible = mesh.visible;
+      scene.add(bigger);
+      scene.remove(mesh);
       mesh.dispose();
       markers[name] = mesh = bigger;
     }
-    for (let i = 0; i < n; i++) {
-      const r = i === current ? radius * 1.8 : radius;
-      m4.makeScale(r, r, r).setPosition(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
-      mesh.setMatrixAt(i, m4);
-      mesh.setColorAt(i, color.setHex(i === current ? COLORS.current : COLORS[name]));
-    }
+    const s = seq[name];
+    s.xyz = xyz;
+    s.unreached = unreached;
+    if (s.current >= n) s.current = -1;
+    for (let i = 0; i < n; i++) placeMarker(name, i, i === s.current);
     mesh.count = n;
     mesh.instanceMatrix.needsUpdate = true;
-    if (mesh.instanceColor) mesh.instanceColor.needsUpdate = true;
+    mesh.instanceColor.needsUpdate = true;
   }
 
-  return { surfaces, setSurface, setCurves, setMarkers };
+  /** Highlight frame `n` in both sequences (restores the previous one). No allocation. */
+  function setCurrent(n) {
+    for (const name of ['linear', 'velocity']) {
+      const s = seq[name];
+      const count = s.xyz.length / 3;
+      if (s.current === n) continue;
+      if (s.current >= 0 && s.current < count) placeMarker(name, s.current, false);
+      s.current = n < count ? n : -1;
+      if (s.current >= 0) placeMarker(name, s.current, true);
+      markers[name].instanceMatrix.needsUpdate = true;
+      markers[name].instanceColor.needsUpdate = true;
+    }
+  }
+
+  /** Mark the singular points (xyz) and the start point. */
+  function setPoints(singularXyz, startXyz, r) {
+    const n = Math.min(singularXyz.length / 3, MAX_SINGULAR);
+    for (let i = 0; i < n; i++) {
+      m4.makeScale(r, r, r).setPosition(singularXyz[3 * i], singularXyz[3 * i + 1], singularXyz[3 * i + 2]);
+      singular.setMatrixAt(i, m4);
+    }
+    singular.count = n;
+    singular.instanceMatrix.needsUpdate = true;
+    start.position.set(startXyz[0], startXyz[1], startXyz[2]);
+    start.scale.setScalar(r * 0.8);
+  }
+
+  /** The curve lines, for picking the start point. */
+  const pickables = () => lines.filter((l) => l.visible);
+
+  const display = {
+    set surfaces(v) {
+      surfaces.forEach((m) => (m.visible = v));
+    },
+    set surfaceG(v) {
+      surfaces[0].visible = v;
+    },
+    set surfaceQ(v) {
+      surfaces[1].visible = v;
+    },
+    set opacity(v) {
+      surfaces.forEach((m) => (m.material.opacity = v));
+    },
+    set otherComponents(v) {
+      curveMats[1].visible = v;
+    },
+    set markers(v) {
+      markers.linear.visible = markers.velocity.visible = v;
+    },
+  };
+
+  return { surfaces, setSurface, setCurves, setMarkers, setCurrent, setPoints, pickables, display, markers };
 }

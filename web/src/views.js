@@ -1,12 +1,15 @@
 // Two side-by-side views of one 3D scene, sharing one orbit camera. On narrow screens the views
-// stack. Each view renders the common objects (layer 0) plus its own sequence's layer.
+// stack. Each view renders the common objects (layer 0) plus its own sequence's layer. Frames
+// are drawn on demand (invalidate(), or a camera move), not continuously.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 
 export const LAYER_LINEAR = 1;
 export const LAYER_VELOCITY = 2;
+export const LAYERS = [LAYER_LINEAR, LAYER_VELOCITY];
 const NARROW = 720; // px: below this width the views stack vertically
 const CLEAR = 0x15171c;
+const VIEW_DIR = new THREE.Vector3(0.75, -1.0, 0.62).normalize();
 
 export function createViews(canvas, labels) {
   const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
@@ -15,13 +18,19 @@ export function createViews(canvas, labels) {
   const scene = new THREE.Scene();
   scene.add(new THREE.AmbientLight(0xffffff, 0.7));
   const sun = new THREE.DirectionalLight(0xffffff, 1.6);
-  sun.position.set(3, 5, 4);
-  scene.add(sun);
   const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 1000);
   camera.up.set(0, 0, 1); // scenes are z-up
   camera.position.set(3.2, -4.2, 2.6);
   const controls = new OrbitControls(camera, canvas);
   controls.enableDamping = true;
+  // The light follows the camera, so the side facing the viewer is lit whatever the orbit.
+  camera.add(sun);
+  sun.position.set(2, 3, 4);
+  scene.add(camera);
+
+  // Render on demand: when something changed (invalidate) or the camera moved (including the
+  // damping after a drag). An idle page draws nothing.
+  let dirty = true;
 
   const rects = [
     { x: 0, y: 0, w: 1, h: 1 },
@@ -47,29 +56,109 @@ export function createViews(canvas, labels) {
       el.style.left = `${rects[i].x + 8}px`;
       el.style.top = `${rects[i].y + 8}px`;
     });
+    refit?.();
+    dirty = true;
   }
+
+  // The last automatic framing, redone on resize until the user moves the camera.
+  let refit = null;
+  controls.addEventListener('start', () => (refit = null));
+
+  const _right = new THREE.Vector3();
+  const _upv = new THREE.Vector3();
+  const _p = new THREE.Vector3();
+  /** Aim along the default direction at the centre of `points` (flat xyz arrays) from the
+   * nearest distance at which every point is inside both views (with a small margin). */
+  function fitPoints(arrays) {
+    const box = new THREE.Box3();
+    for (const a of arrays) for (let i = 0; i + 2 < a.length; i += 3) box.expandByPoint(_p.fromArray(a, i));
+    if (box.isEmpty()) return false;
+    const center = box.getCenter(new THREE.Vector3());
+    _right.crossVectors(camera.up, VIEW_DIR).normalize(); // VIEW_DIR points at the camera
+    _upv.crossVectors(VIEW_DIR, _right).normalize();
+    const tv = Math.tan(THREE.MathUtils.degToRad(camera.fov) / 2) * 0.8;
+    const th = tv * camera.aspect;
+    // The nearest distance at which every point fits, then re-aim at the middle of what the
+    // camera sees (slopes x/(D − w), y/(D − w) in the view frame) and fit again.
+    let dist = 0;
+    for (let pass = 0; pass < 4; pass++) {
+      dist = 0;
+      for (const a of arrays) {
+        for (let i = 0; i + 2 < a.length; i += 3) {
+          _p.fromArray(a, i).sub(center);
+          const w = _p.dot(VIEW_DIR);
+          dist = Math.max(dist, w + Math.abs(_p.dot(_right)) / th, w + Math.abs(_p.dot(_upv)) / tv);
+        }
+      }
+      if (pass === 3) break;
+      let [x0, x1, y0, y1] = [Infinity, -Infinity, Infinity, -Infinity];
+      for (const a of arrays) {
+        for (let i = 0; i + 2 < a.length; i += 3) {
+          _p.fromArray(a, i).sub(center);
+          const depth = Math.max(dist - _p.dot(VIEW_DIR), 1e-9);
+          const sx = _p.dot(_right) / depth;
+          const sy = _p.dot(_upv) / depth;
+          x0 = Math.min(x0, sx);
+          x1 = Math.max(x1, sx);
+          y0 = Math.min(y0, sy);
+          y1 = Math.max(y1, sy);
+        }
+      }
+      center.addScaledVector(_right, ((x0 + x1) / 2) * dist).addScaledVector(_upv, ((y0 + y1) / 2) * dist);
+    }
+    const radius = Math.max(box.getSize(_p).length() / 2, 1e-6);
+    refit = () => fitPoints(arrays);
+    controls.target.copy(center);
+    camera.position.copy(center).addScaledVector(VIEW_DIR, Math.max(dist, radius * 0.5));
+    camera.near = radius / 100;
+    camera.far = dist + radius * 100;
+    camera.updateProjectionMatrix();
+    controls.update();
+    dirty = true;
+    return true;
+  }
+
+  /** Frame the camera on a box [[x0,y0,z0],[x1,y1,z1]]. */
+  function frame([lo, hi]) {
+    const corners = [];
+    for (let i = 0; i < 8; i++)
+      corners.push(i & 1 ? hi[0] : lo[0], i & 2 ? hi[1] : lo[1], i & 4 ? hi[2] : lo[2]);
+    fitPoints([corners]);
+  }
+
   new ResizeObserver(layout).observe(canvas);
   window.addEventListener('resize', layout);
   layout();
 
-  /** Frame the camera on a box [[x0,y0,z0],[x1,y1,z1]]. */
-  function frame(bounds) {
-    const lo = new THREE.Vector3(...bounds[0]);
-    const hi = new THREE.Vector3(...bounds[1]);
-    const c = lo.clone().add(hi).multiplyScalar(0.5);
-    const r = hi.clone().sub(lo).length() * 0.5;
-    controls.target.copy(c);
-    camera.position.copy(c).add(new THREE.Vector3(0.75, -1.0, 0.62).multiplyScalar(r * 2.1));
-    camera.near = r / 100;
-    camera.far = r * 100;
-    camera.updateProjectionMatrix();
-    controls.update();
+  /** Which view a client point is in, and its normalised device coordinates there:
+   * {view: 0 | 1, ndc: Vector2} or null. */
+  function viewAt(clientX, clientY, ndc) {
+    const box = canvas.getBoundingClientRect();
+    const x = clientX - box.left;
+    const y = clientY - box.top;
+    for (let i = 0; i < 2; i++) {
+      const r = rects[i];
+      if (x >= r.x && x < r.x + r.w && y >= r.y && y < r.y + r.h) {
+        ndc.set(((x - r.x) / r.w) * 2 - 1, -((y - r.y) / r.h) * 2 + 1);
+        return i;
+      }
+    }
+    return -1;
+  }
+
+  const invalidate = () => (dirty = true);
+
+  /** One animation-loop step: draw both views if needed. */
+  function update() {
+    const moved = controls.update();
+    if (!moved && !dirty) return;
+    dirty = false;
+    render();
   }
 
   function render() {
-    controls.update();
     const h = canvas.clientHeight;
-    [LAYER_LINEAR, LAYER_VELOCITY].forEach((layer, i) => {
+    LAYERS.forEach((layer, i) => {
       const r = rects[i];
       // WebGL's viewport origin is bottom-left.
       const y = h - r.y - r.h;
@@ -81,5 +170,5 @@ export function createViews(canvas, labels) {
     });
   }
 
-  return { renderer, scene, camera, controls, frame, render, rects };
+  return { renderer, scene, camera, controls, frame, fitPoints, render, update, invalidate, rects, viewAt };
 }

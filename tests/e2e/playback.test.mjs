@@ -1,0 +1,85 @@
+// The timeline: Play/Pause (its accessible name toggles), Space, ← and →, the scrub slider, and
+// keys being ignored while the user types in a field.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { startServer, launch, openPage, pageState, choosePreset } from './harness.mjs';
+
+let server;
+let browser;
+let page;
+let errors;
+before(async () => {
+  server = await startServer();
+  browser = await launch();
+  ({ page, errors } = await openPage(browser, server.url));
+  await choosePreset(page, 'sphere-plane');
+});
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+const frame = async () => (await pageState(page)).frame;
+const readout = () => page.locator('[data-tl=readout]').textContent();
+
+test('Play advances frames; the button is then named Pause and stops playback', async () => {
+  assert.equal(await frame(), 0);
+  const play = page.getByRole('button', { name: 'Play', exact: true });
+  await play.click();
+  const pause = page.getByRole('button', { name: 'Pause', exact: true });
+  assert.equal(await pause.count(), 1, 'the accessible name toggles to Pause');
+  await page.waitForFunction(() => window.__velocurve.state.frame >= 3, null, { timeout: 15000 });
+  assert.ok((await pageState(page)).playing);
+  await pause.click();
+  const stopped = await frame();
+  assert.ok(stopped >= 3, `frame ${stopped}`);
+  assert.equal(await page.getByRole('button', { name: 'Play', exact: true }).count(), 1);
+  await page.waitForTimeout(400);
+  assert.equal(await frame(), stopped, 'paused: the frame stays');
+  assert.match(await readout(), new RegExp(`^frame ${stopped} / 48`));
+});
+
+test('arrow keys step one frame, Space plays and pauses', async () => {
+  await page.getByRole('slider', { name: 'Frame' }).evaluate((el) => {
+    el.value = '10';
+    el.dispatchEvent(new Event('input', { bubbles: true }));
+  });
+  assert.equal(await frame(), 10, 'the scrub slider sets the frame');
+  await page.locator('body').click({ position: { x: 5, y: 5 } });
+  await page.keyboard.press('ArrowRight');
+  await page.keyboard.press('ArrowRight');
+  assert.equal(await frame(), 12);
+  await page.keyboard.press('ArrowLeft');
+  assert.equal(await frame(), 11);
+  await page.keyboard.press('Space');
+  assert.equal((await pageState(page)).playing, true);
+  await page.keyboard.press('Space');
+  assert.equal((await pageState(page)).playing, false);
+  // With a button focused (here Step forward, just clicked), Space still means play/pause and
+  // does not press the button as well.
+  const forward = page.getByRole('button', { name: 'Step forward' });
+  await forward.click();
+  await forward.evaluate((el) => {
+    window.__clicks = 0;
+    el.addEventListener('click', () => window.__clicks++);
+  });
+  await page.keyboard.press('Space');
+  assert.equal((await pageState(page)).playing, true);
+  await page.keyboard.press('Space');
+  assert.equal((await pageState(page)).playing, false);
+  assert.equal(await page.evaluate(() => window.__clicks), 0, 'the focused button was not pressed');
+});
+
+test('keys typed into a field do not drive the timeline', async () => {
+  const before = await pageState(page);
+  const q = page.getByLabel('q(x, y, z)', { exact: true });
+  await q.click();
+  await page.keyboard.press('End');
+  await page.keyboard.press('ArrowLeft');
+  await page.keyboard.press('Space');
+  const st = await pageState(page);
+  assert.equal(st.frame, before.frame);
+  assert.equal(st.playing, false);
+  await q.fill('z - 0.6'); // undo the typed space
+  assert.deepEqual(errors, []);
+});

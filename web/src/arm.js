@@ -1,0 +1,109 @@
+// The arm of one view: upper arm, forearm and hand as cylinders between the joints, the joints
+// as spheres, driven by the core's armPoses (14 floats per frame: shoulder, elbow, wrist, hand
+// tip xyz, reached 1/0, distance to the target). A frame whose target is out of reach draws a
+// red line from the hand tip to the target. show(n) only moves existing objects.
+import * as THREE from 'three';
+
+export const ARM_FLOATS = 14;
+const SEGMENT = 0xc9ced6;
+const MISS = 0xe53935;
+
+const _a = new THREE.Vector3();
+const _b = new THREE.Vector3();
+const _d = new THREE.Vector3();
+const _up = new THREE.Vector3(0, 1, 0);
+const WIDTHS = [1, 0.8, 0.5]; // upper arm, forearm, hand (× radius)
+const JOINTS = [1.5, 1.25, 1.05, 0.7]; // shoulder, elbow, wrist, tip (× radius)
+
+export function createArm(scene, layer, jointColor) {
+  const group = new THREE.Group();
+  group.visible = false;
+  scene.add(group);
+  const cyl = new THREE.CylinderGeometry(1, 1, 1, 20, 1); // along +y, centred
+  const ball = new THREE.SphereGeometry(1, 20, 12);
+  const segMat = new THREE.MeshStandardMaterial({ color: SEGMENT, roughness: 0.5, metalness: 0.2 });
+  const jointMat = new THREE.MeshStandardMaterial({ color: jointColor, roughness: 0.4, metalness: 0.1 });
+  const segments = [0, 1, 2].map(() => new THREE.Mesh(cyl, segMat));
+  const joints = [0, 1, 2, 3].map(() => new THREE.Mesh(ball, jointMat));
+  const base = new THREE.Mesh(cyl, segMat);
+  const missGeo = new THREE.BufferGeometry();
+  missGeo.setAttribute('position', new THREE.BufferAttribute(new Float32Array(6), 3));
+  const miss = new THREE.Line(missGeo, new THREE.LineBasicMaterial({ color: MISS }));
+  miss.frustumCulled = false;
+  for (const o of [...segments, ...joints, base, miss]) {
+    o.layers.set(layer);
+    group.add(o);
+  }
+
+  let poses = null;
+  let targets = null;
+  let radius = 0.02;
+  let enabled = true;
+
+  function placeCylinder(mesh, a, b, r) {
+    _d.subVectors(b, a);
+    const len = _d.length();
+    mesh.position.addVectors(a, b).multiplyScalar(0.5);
+    if (len > 1e-12) mesh.quaternion.setFromUnitVectors(_up, _d.multiplyScalar(1 / len));
+    mesh.scale.set(r, Math.max(len, 1e-9), r);
+  }
+
+  /** Poses (Float64Array, 14 per frame) or null to hide the arm; `xyz` are the targets. */
+  function setPoses(p, xyz, sceneRadius) {
+    poses = p && p.length >= ARM_FLOATS ? p : null;
+    targets = xyz;
+    group.visible = enabled && poses !== null;
+    if (!poses) return;
+    // Segment thickness from the arm's own size: the summed bone lengths of frame 0.
+    let total = 0;
+    for (let j = 0; j < 3; j++) {
+      _a.fromArray(poses, 3 * j);
+      _b.fromArray(poses, 3 * j + 3);
+      total += _a.distanceTo(_b);
+    }
+    radius = Math.min(Math.max(total * 0.022, sceneRadius * 0.004), sceneRadius * 0.03);
+  }
+
+  /** Move the arm to frame n. */
+  function show(n) {
+    if (!poses) return;
+    const count = poses.length / ARM_FLOATS;
+    const i = Math.min(Math.max(n, 0), count - 1) * ARM_FLOATS;
+    for (let j = 0; j < 3; j++) {
+      _a.fromArray(poses, i + 3 * j);
+      _b.fromArray(poses, i + 3 * j + 3);
+      placeCylinder(segments[j], _a, _b, radius * WIDTHS[j]);
+    }
+    for (let j = 0; j < 4; j++) {
+      joints[j].position.fromArray(poses, i + 3 * j);
+      joints[j].scale.setScalar(radius * JOINTS[j]);
+    }
+    // A short pedestal under the shoulder: the arm's root.
+    _a.fromArray(poses, i);
+    _b.copy(_a);
+    _b.z -= radius * 6;
+    placeCylinder(base, _b, _a, radius * 2.2);
+    const reached = poses[i + 12] > 0.5;
+    miss.visible = !reached && targets !== null;
+    if (miss.visible) {
+      const arr = missGeo.attributes.position.array;
+      for (let k = 0; k < 3; k++) {
+        arr[k] = poses[i + 9 + k];
+        arr[3 + k] = targets[3 * n + k];
+      }
+      missGeo.attributes.position.needsUpdate = true;
+    }
+  }
+
+  return {
+    setPoses,
+    show,
+    set enabled(v) {
+      enabled = v;
+      group.visible = v && poses !== null;
+    },
+    get visible() {
+      return group.visible;
+    },
+  };
+}

@@ -1,0 +1,88 @@
+// The main thread's side of the worker (web/src/worker.js). compute() posts {id, sceneJson};
+// at most one compute is in flight and at most one waits behind it (the newest: a drag that
+// outruns the core skips intermediate scenes). A response older than the newest request is
+// stale: it resolves {stale: true} and is not drawn.
+
+export function createClient({ onBusy = () => {} } = {}) {
+  const worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+  let nextId = 1;
+  let newest = 0; // id of the newest compute request
+  let inFlight = null; // {id, resolve, reject}
+  let queued = null; // {sceneJson, have, resolve, reject}, not yet posted
+  const calls = new Map(); // id → {resolve, reject} for bvh/csv
+
+  const busy = () => onBusy(Boolean(inFlight || queued));
+
+  function post(req) {
+    const id = nextId++;
+    newest = id;
+    inFlight = { id, resolve: req.resolve, reject: req.reject };
+    worker.postMessage({ id, type: 'compute', sceneJson: req.sceneJson, have: req.have() });
+  }
+
+  worker.onmessage = ({ data }) => {
+    const call = calls.get(data.id);
+    if (call) {
+      calls.delete(data.id);
+      if (data.error !== undefined) call.reject(new Error(data.error));
+      else call.resolve(data.text);
+      return;
+    }
+    if (!inFlight || inFlight.id !== data.id) return;
+    const done = inFlight;
+    inFlight = null;
+    if (queued) {
+      // A newer scene is waiting: this answer is already out of date.
+      done.resolve({ stale: true });
+      const q = queued;
+      queued = null;
+      post(q);
+    } else if (data.id !== newest) {
+      done.resolve({ stale: true });
+    } else if (data.error !== undefined) {
+      done.resolve({ error: data.error });
+    } else {
+      done.resolve({ bundle: data.bundle });
+    }
+    busy();
+  };
+  worker.onerror = (e) => {
+    const msg = `the core worker failed: ${e.message ?? 'unknown error'}`;
+    inFlight?.resolve({ error: msg });
+    queued?.resolve({ error: msg });
+    inFlight = queued = null;
+    busy();
+  };
+
+  /** Compute a scene (JSON text). `have()` returns the {meshKey, traceKey} the page already
+   * draws, evaluated when the request is posted. Resolves {bundle} | {error} | {stale}. */
+  function compute(sceneJson, have = () => ({})) {
+    return new Promise((resolve, reject) => {
+      const req = { sceneJson, have, resolve, reject };
+      if (inFlight) {
+        queued?.resolve({ stale: true });
+        queued = req;
+      } else {
+        post(req);
+      }
+      busy();
+    });
+  }
+
+  /** Ask the worker for a text export ('bvh' or 'csv') of a scene. */
+  function exportText(type, sceneJson, extra = {}) {
+    const id = nextId++;
+    return new Promise((resolve, reject) => {
+      calls.set(id, { resolve, reject });
+      worker.postMessage({ id, type, sceneJson, ...extra });
+    });
+  }
+
+  return {
+    compute,
+    exportText,
+    get busy() {
+      return Boolean(inFlight || queued);
+    },
+  };
+}

@@ -1,0 +1,27 @@
+// Files in and out of the page: save text as a download, read a picked file as text.
+
+/** Offer `text` as a download named `name`. */
+export function download(name, text, type = 'text/plain') {
+  const url = URL.createObjectURL(new Blob([text], { type }));
+  const a = document.createElement('a');
+  a.href = url;
+  a.download = name;
+  a.hidden = true;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10_000);
+}
+
+/** Call `onText(text, name)` whenever a file is chosen in `input` (type=file), however it was
+ * chosen (its button, or a test setting the files directly). */
+export function onFilePicked(input, onText, onError) {
+  input.addEventListener('change', () => {
+    const f = input.files?.[0];
+    if (!f) return;
+    f.text().then((t) => {
+      input.value = '';
+      onText(t, f.name);
+    }, onError);
+  });
+}

@@ -1,0 +1,133 @@
+// The math overlay at the current frame: arrows for ∇g, ∇q, the travel tangent k (eq. 3) and
+// the curvature vector c (eq. 5) at each view's sample, and a panel with their values and the
+// three terms of eq. (10), p_{n+1} = p_n + vT·k + ½(vT)²·c + ½v̇T²·k, read from the core's
+// frameData (31 floats per frame, precomputed for every frame by the worker).
+import * as THREE from 'three';
+import { LAYERS } from './views.js';
+
+export const FRAME_FLOATS = 31;
+// Offsets into one frame's 31 floats.
+const P = 0;
+const GG = 3;
+const GQ = 6;
+const K = 9;
+const C = 12;
+const TERM1 = 15;
+const TERM2 = 18;
+const TERM3 = 21;
+const SIGMA = 24;
+
+export const ARROW_COLORS = { gradG: 0x8c9eff, gradQ: 0x64ffda, k: 0xffffff, c: 0xff5252 };
+const KINDS = [
+  ['gradG', GG],
+  ['gradQ', GQ],
+  ['k', K],
+  ['c', C],
+];
+
+const _o = new THREE.Vector3();
+const _v = new THREE.Vector3();
+
+export function createOverlay(scene, panel) {
+  // One set of four arrows per view (layer).
+  const sets = LAYERS.map((layer) =>
+    KINDS.map(([kind]) => {
+      const a = new THREE.ArrowHelper(_v.set(1, 0, 0), _o, 1, ARROW_COLORS[kind]);
+      a.traverse((o) => {
+        o.layers.set(layer);
+        if (o.material) {
+          o.material.depthTest = false;
+          o.material.transparent = true;
+        }
+        o.renderOrder = 10;
+      });
+      a.visible = false;
+      scene.add(a);
+      return a;
+    }),
+  );
+  let frames = [null, null];
+  let length = 0.3;
+  let enabled = true;
+
+  // Panel cells, found once.
+  const cells = {};
+  for (const el of panel.querySelectorAll('[data-cell]')) cells[el.dataset.cell] = el;
+
+  /** Per-frame data of both sequences (Float64Array, 31 floats per frame each). */
+  function setFrames(linearFrames, velocityFrames, sceneRadius) {
+    frames = [linearFrames, velocityFrames];
+    length = sceneRadius * 0.3;
+  }
+
+  function placeArrows(set, f, i) {
+    _o.fromArray(f, i + P);
+    for (let j = 0; j < KINDS.length; j++) {
+      const a = set[j];
+      _v.fromArray(f, i + KINDS[j][1]);
+      const m = _v.length();
+      a.visible = enabled && m > 1e-12 && Number.isFinite(m);
+      if (!a.visible) continue;
+      // Directions at a common length; c shrinks for gentle curvature: |c|·L ≪ 1 gives a
+      // short arrow, a tight turn one of full length.
+      const len = KINDS[j][0] === 'c' ? length * Math.tanh(m * length) : length;
+      a.position.copy(_o);
+      a.setDirection(_v.multiplyScalar(1 / m));
+      a.setLength(len, Math.min(len * 0.3, length * 0.12), Math.min(len * 0.15, length * 0.06));
+    }
+  }
+
+  const fmt = (x) => {
+    if (!Number.isFinite(x)) return String(x);
+    const a = Math.abs(x);
+    if (a !== 0 && (a < 1e-3 || a >= 1e5)) return x.toExponential(3);
+    return x.toFixed(4);
+  };
+  const vec = (f, i) => `(${fmt(f[i])}, ${fmt(f[i + 1])}, ${fmt(f[i + 2])})`;
+  const norm = (f, i) => fmt(Math.hypot(f[i], f[i + 1], f[i + 2]));
+
+  function fillPanel(f, i) {
+    cells.p.textContent = vec(f, i + P);
+    cells.gradG.textContent = vec(f, i + GG);
+    cells.gradQ.textContent = vec(f, i + GQ);
+    cells.k.textContent = vec(f, i + K);
+    cells.c.textContent = `${vec(f, i + C)}  |c| = ${norm(f, i + C)}`;
+    cells.sigma.textContent = fmt(f[i + SIGMA]);
+    cells.v.textContent = fmt(f[i + 25]);
+    cells.vdot.textContent = fmt(f[i + 26]);
+    cells.T.textContent = fmt(f[i + 27]);
+    cells.t.textContent = fmt(f[i + 28]);
+    cells.s.textContent = fmt(f[i + 29]);
+    cells.residual.textContent = fmt(f[i + 30]);
+    cells.term1.textContent = `${vec(f, i + TERM1)}  |·| = ${norm(f, i + TERM1)}`;
+    cells.term2.textContent = `${vec(f, i + TERM2)}  |·| = ${norm(f, i + TERM2)}`;
+    cells.term3.textContent = `${vec(f, i + TERM3)}  |·| = ${norm(f, i + TERM3)}`;
+    const dx = f[i + TERM1] + f[i + TERM2] + f[i + TERM3];
+    const dy = f[i + TERM1 + 1] + f[i + TERM2 + 1] + f[i + TERM3 + 1];
+    const dz = f[i + TERM1 + 2] + f[i + TERM2 + 2] + f[i + TERM3 + 2];
+    cells.dp.textContent = `(${fmt(dx)}, ${fmt(dy)}, ${fmt(dz)})  |Δp| = ${fmt(Math.hypot(dx, dy, dz))}`;
+  }
+
+  /** Show frame n: arrows in both views, the panel for the velocity sequence. */
+  function show(n) {
+    for (let v = 0; v < 2; v++) {
+      const f = frames[v];
+      if (!f || (n + 1) * FRAME_FLOATS > f.length) {
+        for (const a of sets[v]) a.visible = false;
+        continue;
+      }
+      placeArrows(sets[v], f, n * FRAME_FLOATS);
+    }
+    const f = frames[1];
+    if (f && (n + 1) * FRAME_FLOATS <= f.length && panel.open !== false) fillPanel(f, n * FRAME_FLOATS);
+  }
+
+  return {
+    setFrames,
+    show,
+    set enabled(v) {
+      enabled = v;
+      if (!v) for (const set of sets) for (const a of set) a.visible = false;
+    },
+  };
+}

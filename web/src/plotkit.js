@@ -1,0 +1,191 @@
+// Small 2D-canvas helpers shared by the speed editor and the plots: a HiDPI canvas with a
+// cached static layer, nice axis ticks, axes with labels, and value↔pixel mapping.
+
+export const PLOT_COLORS = {
+  grid: 'rgba(255,255,255,0.08)',
+  axis: 'rgba(255,255,255,0.35)',
+  text: '#9aa0a6',
+  curve: '#e6e6e6',
+  linear: '#4fc3f7',
+  velocity: '#ffb74d',
+  cursor: '#ff4081',
+  s: '#81c784',
+};
+
+/** A canvas sized to its CSS box times devicePixelRatio, plus an offscreen layer for the
+ * parts that change only with the data. `draw(ctx, w, h)` paints the static layer. */
+export function createLayeredCanvas(canvas, draw) {
+  const layer = document.createElement('canvas');
+  const ctx = canvas.getContext('2d');
+  const lctx = layer.getContext('2d');
+  let w = 1;
+  let h = 1;
+  let dpr = 1;
+  function resize() {
+    dpr = Math.min(window.devicePixelRatio || 1, 2);
+    w = Math.max(canvas.clientWidth, 1);
+    h = Math.max(canvas.clientHeight, 1);
+    for (const c of [canvas, layer]) {
+      c.width = Math.round(w * dpr);
+      c.height = Math.round(h * dpr);
+    }
+    redraw();
+  }
+  /** Repaint the static layer (call when the data changes), then the canvas. */
+  function redraw() {
+    lctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    lctx.clearRect(0, 0, w, h);
+    draw(lctx, w, h);
+    present();
+  }
+  let overlay = null;
+  /** Copy the static layer to the canvas and paint the dynamic overlay on top. */
+  function present() {
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.clearRect(0, 0, canvas.width, canvas.height);
+    ctx.drawImage(layer, 0, 0);
+    if (overlay) {
+      ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+      overlay(ctx, w, h);
+    }
+  }
+  new ResizeObserver(resize).observe(canvas);
+  resize();
+  return {
+    redraw,
+    present,
+    set overlay(f) {
+      overlay = f;
+    },
+    get size() {
+      return { w, h };
+    },
+  };
+}
+
+/** About `count` round tick values covering [lo, hi]. */
+export function ticks(lo, hi, count = 5) {
+  const span = hi - lo;
+  if (!(span > 0) || !Number.isFinite(span)) return [lo];
+  const raw = span / count;
+  const mag = 10 ** Math.floor(Math.log10(raw));
+  const step = [1, 2, 2.5, 5, 10].map((m) => m * mag).find((s) => s >= raw) ?? 10 * mag;
+  const out = [];
+  for (let x = Math.ceil(lo / step) * step; x <= hi + step * 1e-9; x += step)
+    out.push(Math.abs(x) < step * 1e-9 ? 0 : x);
+  return out;
+}
+
+const tickText = (x) =>
+  Math.abs(x) >= 1e4 || (x !== 0 && Math.abs(x) < 1e-2) ? x.toExponential(0) : String(+x.toFixed(3));
+
+/** A plot rectangle with data ranges: maps values to pixels and back. */
+export function frameOf(rect, x0, x1, y0, y1) {
+  const sx = rect.w / (x1 - x0 || 1);
+  const sy = rect.h / (y1 - y0 || 1);
+  return {
+    rect,
+    x0,
+    x1,
+    y0,
+    y1,
+    px: (x) => rect.x + (x - x0) * sx,
+    py: (y) => rect.y + rect.h - (y - y0) * sy,
+    vx: (px) => x0 + (px - rect.x) / sx,
+    vy: (py) => y0 + (rect.y + rect.h - py) / sy,
+  };
+}
+
+/** Grid, axes, tick labels and a title for plot frame `f`. */
+export function drawAxes(ctx, f, { title = '', xLabel = '' } = {}) {
+  const { rect } = f;
+  ctx.save();
+  ctx.font = '10px system-ui, sans-serif';
+  ctx.lineWidth = 1;
+  ctx.fillStyle = PLOT_COLORS.text;
+  ctx.strokeStyle = PLOT_COLORS.grid;
+  ctx.textAlign = 'right';
+  ctx.textBaseline = 'middle';
+  for (const y of ticks(f.y0, f.y1, Math.max(2, Math.floor(rect.h / 28)))) {
+    const py = Math.round(f.py(y)) + 0.5;
+    ctx.beginPath();
+    ctx.moveTo(rect.x, py);
+    ctx.lineTo(rect.x + rect.w, py);
+    ctx.stroke();
+    ctx.fillText(tickText(y), rect.x - 4, py);
+  }
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'top';
+  for (const x of ticks(f.x0, f.x1, Math.max(2, Math.floor(rect.w / 60)))) {
+    const px = Math.round(f.px(x)) + 0.5;
+    ctx.beginPath();
+    ctx.moveTo(px, rect.y);
+    ctx.lineTo(px, rect.y + rect.h);
+    ctx.stroke();
+    ctx.fillText(tickText(x), px, rect.y + rect.h + 3);
+  }
+  ctx.strokeStyle = PLOT_COLORS.axis;
+  ctx.strokeRect(rect.x + 0.5, rect.y + 0.5, rect.w, rect.h);
+  // Title above the plot, the x label left of the axis' first tick row.
+  ctx.textAlign = 'left';
+  ctx.textBaseline = 'bottom';
+  ctx.fillStyle = PLOT_COLORS.curve;
+  ctx.font = '600 10.5px system-ui, sans-serif';
+  if (title) ctx.fillText(title, rect.x, rect.y - 2);
+  ctx.font = '10px system-ui, sans-serif';
+  ctx.fillStyle = PLOT_COLORS.text;
+  if (xLabel) {
+    ctx.textAlign = 'right';
+    ctx.textBaseline = 'top';
+    ctx.fillText(xLabel, rect.x - 4, rect.y + rect.h + 3);
+  }
+  ctx.restore();
+}
+
+/** Stroke a polyline through (xs[i], ys[i]) given as a strided Float64Array. */
+export function strokeSeries(ctx, f, data, stride, xi, yi, color, width = 1.5) {
+  const n = Math.floor(data.length / stride);
+  if (n < 1) return;
+  ctx.save();
+  ctx.beginPath();
+  ctx.rect(f.rect.x, f.rect.y, f.rect.w, f.rect.h);
+  ctx.clip();
+  ctx.strokeStyle = color;
+  ctx.lineWidth = width;
+  ctx.beginPath();
+  for (let i = 0; i < n; i++) {
+    const x = f.px(data[i * stride + xi]);
+    const y = f.py(data[i * stride + yi]);
+    if (i === 0) ctx.moveTo(x, y);
+    else ctx.lineTo(x, y);
+  }
+  ctx.stroke();
+  ctx.restore();
+}
+
+/** A vertical cursor line at data x. */
+export function drawCursor(ctx, f, x) {
+  const px = Math.round(f.px(x)) + 0.5;
+  ctx.strokeStyle = PLOT_COLORS.cursor;
+  ctx.lineWidth = 1;
+  ctx.beginPath();
+  ctx.moveTo(px, f.rect.y);
+  ctx.lineTo(px, f.rect.y + f.rect.h);
+  ctx.stroke();
+}
+
+/** A legend above the plot's right edge: [[label, color], ...]. */
+export function drawLegend(ctx, f, items) {
+  ctx.save();
+  ctx.font = '10px system-ui, sans-serif';
+  ctx.textBaseline = 'bottom';
+  ctx.textAlign = 'right';
+  let x = f.rect.x + f.rect.w;
+  for (let i = items.length - 1; i >= 0; i--) {
+    const [label, color] = items[i];
+    ctx.fillStyle = color;
+    ctx.fillText(label, x, f.rect.y - 2);
+    x -= ctx.measureText(label).width + 10;
+  }
+  ctx.restore();
+}

@@ -1,0 +1,117 @@
+// Plots in the manner of the paper's Figs. 4–5: the speed v(t) with each sequence's frames on
+// it (velocity samples follow v; linear samples move at the constant L/duration), and the
+// per-frame arc length Δs of both sequences (the distance between consecutive markers: equal
+// steps for linear interpolation, steps that follow v·T for velocity interpolation).
+import {
+  createLayeredCanvas,
+  frameOf,
+  drawAxes,
+  drawLegend,
+  strokeSeries,
+  drawCursor,
+  PLOT_COLORS,
+} from './plotkit.js';
+
+function dots(ctx, f, xs, ys, color, r = 2) {
+  ctx.fillStyle = color;
+  const n = Math.min(xs.length, ys.length);
+  // Thin out dots on long sequences so they stay readable.
+  const step = Math.max(1, Math.ceil(n / (f.rect.w / 3)));
+  for (let i = 0; i < n; i += step) {
+    ctx.beginPath();
+    ctx.arc(f.px(xs[i]), f.py(ys[i]), r, 0, 2 * Math.PI);
+    ctx.fill();
+  }
+}
+
+export function createPlots(canvasV, canvasDs) {
+  let data = null; // {speed, tV, vV, tL, chordV, chordL, length, duration, fps}
+  let fV = null;
+  let fD = null;
+  let cursorT = 0;
+  const rectOf = (w, h) => ({ x: 38, y: 17, w: w - 48, h: h - 17 - 18 });
+
+  const plotV = createLayeredCanvas(canvasV, (ctx, w, h) => {
+    if (!data) return;
+    const { speed, tV, vV, tL, length, duration } = data;
+    let vmax = Math.abs(length / duration);
+    for (let i = 1; i < speed.length; i += 4) vmax = Math.max(vmax, speed[i]);
+    fV = frameOf(rectOf(w, h), 0, duration, 0, vmax > 0 ? vmax * 1.15 : 1);
+    drawAxes(ctx, fV, { title: 'v(t)', xLabel: 't [s]' });
+    strokeSeries(ctx, fV, speed, 4, 0, 1, PLOT_COLORS.curve, 1.5);
+    const vl = Math.abs(length) / duration;
+    ctx.save();
+    ctx.setLineDash([4, 3]);
+    ctx.strokeStyle = PLOT_COLORS.linear;
+    ctx.beginPath();
+    ctx.moveTo(fV.px(0), fV.py(vl));
+    ctx.lineTo(fV.px(duration), fV.py(vl));
+    ctx.stroke();
+    ctx.restore();
+    dots(ctx, fV, tL, data.vLin, PLOT_COLORS.linear, 1.6);
+    dots(ctx, fV, tV, vV, PLOT_COLORS.velocity, 2);
+    drawLegend(ctx, fV, [
+      ['● linear: L / duration', PLOT_COLORS.linear],
+      ['● velocity v(tₙ)', PLOT_COLORS.velocity],
+    ]);
+  });
+  plotV.overlay = (ctx) => fV && drawCursor(ctx, fV, cursorT);
+
+  const plotD = createLayeredCanvas(canvasDs, (ctx, w, h) => {
+    if (!data) return;
+    const { chordV, chordL, tV, duration } = data;
+    let m = 0;
+    for (const c of [chordV, chordL]) for (let i = 0; i < c.length; i++) m = Math.max(m, c[i]);
+    fD = frameOf(rectOf(w, h), 0, duration, 0, m > 0 ? m * 1.2 : 1);
+    drawAxes(ctx, fD, { title: 'Δs per frame', xLabel: 't [s]' });
+    for (const [c, color] of [
+      [chordL, PLOT_COLORS.linear],
+      [chordV, PLOT_COLORS.velocity],
+    ]) {
+      ctx.save();
+      ctx.strokeStyle = color;
+      ctx.lineWidth = 1.5;
+      ctx.beginPath();
+      for (let i = 0; i < c.length; i++) {
+        const y = fD.py(c[i]);
+        if (i === 0) ctx.moveTo(fD.px(tV[i]), y);
+        else ctx.lineTo(fD.px(tV[i]), y);
+        ctx.lineTo(fD.px(tV[i + 1]), y);
+      }
+      ctx.stroke();
+      ctx.restore();
+    }
+    drawLegend(ctx, fD, [
+      ['— linear', PLOT_COLORS.linear],
+      ['— velocity', PLOT_COLORS.velocity],
+    ]);
+  });
+  plotD.overlay = (ctx) => fD && drawCursor(ctx, fD, cursorT);
+
+  /** New data from a bundle. */
+  function setData(bundle) {
+    const { velocity, linear, speed, length, scene } = bundle;
+    const vLin = new Float64Array(linear.t.length).fill(Math.abs(length) / scene.duration);
+    data = {
+      speed,
+      tV: velocity.t,
+      vV: velocity.v,
+      tL: linear.t,
+      vLin,
+      chordV: velocity.chord,
+      chordL: linear.chord,
+      length,
+      duration: scene.duration,
+    };
+    plotV.redraw();
+    plotD.redraw();
+  }
+
+  function setTime(t) {
+    cursorT = t;
+    plotV.present();
+    plotD.present();
+  }
+
+  return { setData, setTime };
+}

@@ -1,0 +1,95 @@
+// Where the scene is kept between visits: the URL hash (#scene=<base64url of the scene JSON>,
+// the share link) and localStorage (the last valid scene plus the user's draft, which may hold
+// an expression that does not parse yet). Nothing here ever clears localStorage.
+
+const KEY = 'velocurve:v1';
+const HASH_KEY = 'scene';
+
+function toBase64Url(text) {
+  const bytes = new TextEncoder().encode(text);
+  let bin = '';
+  for (let i = 0; i < bytes.length; i += 0x8000) {
+    bin += String.fromCharCode.apply(null, bytes.subarray(i, i + 0x8000));
+  }
+  return btoa(bin).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
+}
+
+function fromBase64Url(s) {
+  const b64 = s.replace(/-/g, '+').replace(/_/g, '/');
+  const bin = atob(b64 + '='.repeat((4 - (b64.length % 4)) % 4));
+  const bytes = Uint8Array.from(bin, (c) => c.charCodeAt(0));
+  return new TextDecoder('utf-8', { fatal: true }).decode(bytes);
+}
+
+/** The canonical text of a scene object (the key of drafts and the hash payload). */
+export const sceneText = (scene) => JSON.stringify(scene);
+
+/** The hash for a scene: `#scene=…`. */
+export function hashFor(scene) {
+  return `#${HASH_KEY}=${toBase64Url(sceneText(scene))}`;
+}
+
+/** Read the scene from a location hash. Returns null when the hash holds no scene,
+ * {scene} when it decodes, {error} when it is there but unreadable. */
+export function readHash(hash = location.hash) {
+  const params = new URLSearchParams(hash.replace(/^#/, ''));
+  const raw = params.get(HASH_KEY);
+  if (raw === null) return null;
+  try {
+    const scene = JSON.parse(fromBase64Url(raw));
+    if (!scene || typeof scene !== 'object' || Array.isArray(scene)) throw new Error('not a scene object');
+    return { scene };
+  } catch (e) {
+    return { error: `the link's scene could not be decoded (${e.message})` };
+  }
+}
+
+/** Put a scene in the URL without adding a history entry. */
+export function writeHash(scene) {
+  const h = hashFor(scene);
+  if (location.hash !== h) history.replaceState(null, '', h);
+}
+
+function readStore() {
+  try {
+    const v = JSON.parse(localStorage.getItem(KEY) ?? 'null');
+    return v && typeof v === 'object' ? v : {};
+  } catch {
+    return {};
+  }
+}
+
+function writeStore(v) {
+  try {
+    localStorage.setItem(KEY, JSON.stringify(v));
+  } catch {
+    // storage full or disabled: the hash still holds the scene
+  }
+}
+
+/** {scene, draft, draftBase}: the last valid scene, and the draft typed on top of it. */
+export function loadSaved() {
+  const v = readStore();
+  return {
+    scene: v.scene && typeof v.scene === 'object' ? v.scene : null,
+    draft: v.draft && typeof v.draft === 'object' ? v.draft : null,
+    draftBase: typeof v.draftBase === 'string' ? v.draftBase : null,
+  };
+}
+
+/** Remember a scene the core accepted (the newest edit): the draft it came from is done. */
+export function saveValid(scene) {
+  const v = readStore();
+  v.scene = scene;
+  delete v.draft;
+  delete v.draftBase;
+  writeStore(v);
+}
+
+/** Remember what the user typed (possibly invalid), tied to the valid scene it edits. */
+export function saveDraft(draft, base) {
+  const v = readStore();
+  v.draft = draft;
+  v.draftBase = sceneText(base);
+  writeStore(v);
+}

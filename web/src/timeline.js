@@ -1,0 +1,128 @@
+// The timeline: Play/Pause, scrub slider, step back/forward, loop, playback rate, and the
+// scene's fps and duration. Space plays/pauses, ← and → step one frame (not while typing).
+// tick(now) runs in the render loop and calls onFrame(n) only when the frame changes.
+
+const TYPING = new Set(['INPUT', 'TEXTAREA', 'SELECT']);
+
+export function createTimeline(root, { onFrame, onTiming }) {
+  const el = (name) => root.querySelector(`[data-tl=${name}]`);
+  const play = el('play');
+  const slider = el('slider');
+  const back = el('back');
+  const fwd = el('forward');
+  const loop = el('loop');
+  const rate = el('rate');
+  const readout = el('readout');
+  const fpsIn = el('fps');
+  const durIn = el('duration');
+
+  let count = 1; // samples per sequence (N + 1)
+  let fps = 24;
+  let frame = 0;
+  let playing = false;
+  let clock = 0; // seconds of scene time since frame 0, while playing
+  let last = -1; // previous tick time (ms)
+
+  function showFrame() {
+    slider.value = String(frame);
+    readout.textContent = `frame ${frame} / ${count - 1} · t = ${(frame / fps).toFixed(3)} s`;
+    onFrame(frame);
+  }
+
+  function setFrame(n) {
+    const f = Math.min(Math.max(Math.round(n), 0), count - 1);
+    if (f === frame) return;
+    frame = f;
+    showFrame();
+  }
+
+  function setPlaying(p) {
+    playing = p;
+    play.textContent = p ? 'Pause' : 'Play';
+    play.setAttribute('aria-pressed', String(p));
+    if (p) {
+      if (frame >= count - 1) frame = 0;
+      clock = frame / fps;
+      last = -1;
+    }
+  }
+
+  function tick(now) {
+    if (!playing) return;
+    if (last < 0) last = now;
+    const dt = Math.min((now - last) / 1000, 0.25); // a hidden tab does not jump
+    last = now;
+    clock += dt * parseFloat(rate.value);
+    let f = Math.floor(clock * fps + 1e-9);
+    if (f > count - 1) {
+      if (loop.checked && count > 1) {
+        clock %= count / fps;
+        f = Math.floor(clock * fps);
+      } else {
+        f = count - 1;
+        setPlaying(false);
+      }
+    }
+    if (f !== frame) {
+      frame = f;
+      showFrame();
+    }
+  }
+
+  /** A new scene: samples per sequence, fps and duration. Keeps the frame when it fits. */
+  function setTiming(c, f, duration) {
+    count = Math.max(c, 1);
+    fps = f;
+    slider.max = String(count - 1);
+    if (document.activeElement !== fpsIn) fpsIn.value = String(f);
+    if (document.activeElement !== durIn) durIn.value = String(duration);
+    frame = Math.min(frame, count - 1);
+    if (playing) clock = frame / fps;
+    showFrame();
+  }
+
+  play.addEventListener('click', () => setPlaying(!playing));
+  back.addEventListener('click', () => setFrame(frame - 1));
+  fwd.addEventListener('click', () => setFrame(frame + 1));
+  slider.addEventListener('input', () => {
+    setFrame(parseInt(slider.value, 10));
+    if (playing) clock = frame / fps;
+  });
+  const timing = (input, key) =>
+    input.addEventListener('change', () => {
+      const x = parseFloat(input.value);
+      if (Number.isFinite(x) && x > 0) onTiming({ [key]: x });
+    });
+  timing(fpsIn, 'fps');
+  timing(durIn, 'duration');
+
+  document.addEventListener('keydown', (e) => {
+    const t = e.target;
+    if (e.defaultPrevented || e.ctrlKey || e.metaKey || e.altKey) return;
+    if (t && (TYPING.has(t.tagName) || t.isContentEditable)) return;
+    if (e.key === ' ' || e.code === 'Space') {
+      e.preventDefault(); // also keeps a focused button from being clicked as well
+      setPlaying(!playing);
+    } else if (e.key === 'ArrowLeft') {
+      e.preventDefault();
+      setFrame(frame - 1);
+    } else if (e.key === 'ArrowRight') {
+      e.preventDefault();
+      setFrame(frame + 1);
+    }
+  });
+
+  setPlaying(false);
+  return {
+    tick,
+    setTiming,
+    setFrame,
+    setPlaying,
+    get frame() {
+      return frame;
+    },
+    get playing() {
+      return playing;
+    },
+  };
+}
