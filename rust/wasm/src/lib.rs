@@ -169,25 +169,18 @@ impl Velocurve {
     /// then `σ, v, v̇, T, t, s, residual`. The three vector terms are those of eq. (10).
     #[wasm_bindgen(js_name = frameData)]
     pub fn frame_data(&self, sequence: &str, n: usize) -> Result<Float64Array, JsError> {
-        let (Some(scene), Some(curve), Some(sm)) = (&self.scene, &self.curve, &self.sampling) else {
-            return Err(JsError::new("no scene loaded"));
-        };
-        let seq = match sequence {
-            "velocity" => &sm.velocity,
-            "linear" => &sm.linear,
-            _ => return Err(JsError::new(&format!("unknown sequence '{sequence}'"))),
-        };
-        let smp = seq.get(n).ok_or_else(|| JsError::new(&format!("frame {n} is out of range")))?;
-        let f = curve.frame(smp.p);
-        let k = if f.k.dot(smp.k) >= 0.0 { f.k } else { -f.k };
-        let t = 1.0 / scene.fps;
-        let vt = smp.v * t;
-        let terms = [vt * k, 0.5 * vt * vt * f.c, 0.5 * smp.vdot * t * t * k];
-        let mut out = Vec::with_capacity(31);
-        for v in [smp.p, f.grad_g, f.grad_q, k, f.c, terms[0], terms[1], terms[2]] {
-            out.extend_from_slice(&v.to_array());
+        let v = self.frame_vec(sequence, n).map_err(|e| JsError::new(&e))?;
+        Ok(Float64Array::from(&v[..]))
+    }
+
+    /// `frameData` for every frame of `sequence`, concatenated (31 numbers per frame).
+    #[wasm_bindgen(js_name = frameDataAll)]
+    pub fn frame_data_all(&self, sequence: &str) -> Result<Float64Array, JsError> {
+        let n = self.sample_count();
+        let mut out = Vec::with_capacity(31 * n);
+        for i in 0..n {
+            out.extend(self.frame_vec(sequence, i).map_err(|e| JsError::new(&e))?);
         }
-        out.extend_from_slice(&[f.sigma, smp.v, smp.vdot, t, smp.t, smp.s, smp.residual]);
         Ok(Float64Array::from(&out[..]))
     }
 
@@ -246,11 +239,18 @@ impl Velocurve {
         let tol = TRACE_TOL * (b[1] - b[0]).length();
         let mut all = trace_all(curve, &b, 20, tol);
         let active = trace_component(curve, scene.start, &b, tol).map_err(|e| JsError::new(e.message()))?;
-        // Replace the component through the start by the trace from the start.
-        let near = (b[1] - b[0]).length() / 30.0;
+        // Replace the component through the start by the trace from the start: drop every
+        // traced component that mostly lies on it (components that only touch it, as at a
+        // crossing, stay).
+        let near = (b[1] - b[0]).length() / 200.0;
         let on_active =
             |q: &velocurve_core::glam::DVec3| active.points.iter().any(|a| (*a - *q).length() < near);
-        all.retain(|pl| !pl.points.iter().take(64).any(&on_active));
+        all.retain(|pl| {
+            let step = (pl.points.len() / 64).max(1);
+            let probe: Vec<_> = pl.points.iter().step_by(step).collect();
+            let on = probe.iter().filter(|q| on_active(q)).count();
+            2 * on < probe.len()
+        });
         all.insert(0, active);
         self.active = 0;
         self.polylines = all;
@@ -319,5 +319,31 @@ impl Velocurve {
     /// The method in use: "exact", "taylor" or "taylor-projected".
     pub fn method(&self) -> String {
         self.sampling.as_ref().map_or(Method::Exact, |s| s.method).name().to_string()
+    }
+}
+
+impl Velocurve {
+    /// The 31 numbers of `frameData` (see there).
+    fn frame_vec(&self, sequence: &str, n: usize) -> Result<Vec<f64>, String> {
+        let (Some(scene), Some(curve), Some(sm)) = (&self.scene, &self.curve, &self.sampling) else {
+            return Err("no scene loaded".into());
+        };
+        let seq = match sequence {
+            "velocity" => &sm.velocity,
+            "linear" => &sm.linear,
+            _ => return Err(format!("unknown sequence '{sequence}'")),
+        };
+        let smp = seq.get(n).ok_or_else(|| format!("frame {n} is out of range"))?;
+        let f = curve.frame(smp.p);
+        let k = if f.k.dot(smp.k) >= 0.0 { f.k } else { -f.k };
+        let t = 1.0 / scene.fps;
+        let vt = smp.v * t;
+        let terms = [vt * k, 0.5 * vt * vt * f.c, 0.5 * smp.vdot * t * t * k];
+        let mut out = Vec::with_capacity(31);
+        for v in [smp.p, f.grad_g, f.grad_q, k, f.c, terms[0], terms[1], terms[2]] {
+            out.extend_from_slice(&v.to_array());
+        }
+        out.extend_from_slice(&[f.sigma, smp.v, smp.vdot, t, smp.t, smp.s, smp.residual]);
+        Ok(out)
     }
 }

@@ -112,3 +112,24 @@ fn arm_follows_the_samples() {
     let bvh = h.bvh("velocity").map_err(|_| "bvh failed").unwrap();
     assert!(bvh.contains("Frames: 49\n"));
 }
+
+/// Two cylinders meet in two ellipses that touch at the singular points (±1, 0, 0): both are
+/// traced and kept, the active one first.
+#[wasm_bindgen_test]
+fn crossing_cylinders_trace_both_ellipses() {
+    let mut h = Velocurve::new();
+    h.set_scene(include_str!("../../../tests/fixtures/presets/crossing-cylinders.json"))
+        .map_err(|_| "setScene failed")
+        .unwrap();
+    assert_eq!(h.trace_curve().map_err(|_| "trace failed").unwrap(), 2);
+    for i in 0..2 {
+        let p = h.component_points(i).to_vec();
+        // Each ellipse lies in one of the planes y = z and y = −z.
+        let sign = if (p[1] - p[2]).abs() < 1e-6 { 1.0 } else { -1.0 };
+        for q in p.chunks(3) {
+            assert!((q[1] - sign * q[2]).abs() < 1e-6, "component {i} leaves its plane at {q:?}");
+        }
+    }
+    let (a, b) = (h.component_points(0).to_vec(), h.component_points(1).to_vec());
+    assert!(((a[1] - a[2]).abs() < 1e-6) != ((b[1] - b[2]).abs() < 1e-6), "the same ellipse twice");
+}
