@@ -115,7 +115,12 @@ function main() {
   /** Replace the draft with a whole scene (preset, import, start-up). */
   function load(scene, opts = {}) {
     draft = scene;
-    panel.render(draft);
+    try {
+      panel.render(draft);
+    } catch (e) {
+      // A hostile scene may not even fill the form; the core still says what is wrong with it.
+      console.warn('velocurve: could not show the scene in the form:', e);
+    }
     return submit(opts);
   }
 

@@ -136,7 +136,9 @@ export function createPanel(root, { onEdit, onPreset, presets }) {
       }
     }
     list.classList.toggle('empty', rows.size === 0);
-    if (Array.isArray(d.start)) start.value = d.start.map((x) => x.toFixed(4)).join(', ');
+    if (Array.isArray(d.start)) {
+      start.value = d.start.map((x) => (typeof x === 'number' ? x.toFixed(4) : String(x))).join(', ');
+    }
   }
 
   /** The core's message inline; the field it names is marked invalid. '' clears. */

@@ -1,0 +1,70 @@
+// The bad-input corpus (tests/fixtures/bad/, shared with the CLI test): each file imported through
+// "Import scene" shows the core's one-line message naming the field in the role="alert" element,
+// and the page keeps the last valid scene (samples unchanged) and the saved state.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { startServer, launch, openPage, pageState, choosePreset } from './harness.mjs';
+
+const BAD = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../fixtures/bad');
+const EXPECT = JSON.parse(fs.readFileSync(path.join(BAD, 'expect.json'), 'utf8'));
+
+let server;
+let browser;
+before(async () => {
+  server = await startServer();
+  browser = await launch();
+});
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+async function importFile(page, file) {
+  const [chooser] = await Promise.all([
+    page.waitForEvent('filechooser'),
+    page.getByRole('button', { name: 'Import scene', exact: true }).click(),
+  ]);
+  await chooser.setFiles(file);
+}
+
+test('every bad scene shows its message and keeps the last valid scene', async () => {
+  const { page, errors } = await openPage(browser, server.url);
+  await choosePreset(page, 'sphere-plane');
+  const valid = await pageState(page);
+  const savedScene = () => page.evaluate(() => JSON.parse(localStorage.getItem('velocurve:v1')).scene);
+  const saved = await savedScene();
+  assert.ok(saved?.surfaces, 'a valid scene is saved');
+  const names = Object.keys(EXPECT).sort();
+  assert.ok(names.length >= 40, `only ${names.length} bad scenes`);
+  const alert = page.getByRole('alert');
+  for (const name of names) {
+    // Clear the previous message so that each file's own message is awaited.
+    await page.evaluate(() => {
+      const el = document.querySelector('[role="alert"]');
+      el.textContent = '';
+    });
+    await importFile(page, path.join(BAD, name));
+    const want = EXPECT[name];
+    await page
+      .waitForFunction(() => (document.querySelector('[role="alert"]')?.textContent ?? '').length > 0, null, {
+        timeout: 20000,
+      })
+      .catch(() => assert.fail(`${name}: no message was shown`));
+    await page.waitForFunction(() => document.body.dataset.busy === 'false');
+    const text = (await alert.textContent()).trim();
+    assert.ok(text.includes(`${want}`), `${name}: wanted a message naming ${want}, got "${text}"`);
+    assert.ok(
+      !text.includes('\n') && !/panicked|undefined|NaN|RuntimeError/.test(text),
+      `${name}: "${text}"`,
+    );
+    const st = await pageState(page);
+    assert.deepEqual(st.velocity, valid.velocity, `${name}: the last valid scene must stay drawn`);
+  }
+  // The last valid scene stays saved (the bad import is kept only as the draft, as typing is).
+  assert.deepEqual(await savedScene(), saved, 'the saved valid scene is untouched');
+  assert.deepEqual(errors, [], `console errors: ${errors.join(' | ')}`);
+  await page.close();
+});
