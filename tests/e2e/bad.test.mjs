@@ -4,6 +4,7 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
+import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { startServer, launch, openPage, pageState, choosePreset } from './harness.mjs';
@@ -66,5 +67,27 @@ test('every bad scene shows its message and keeps the last valid scene', async (
   // The last valid scene stays saved (the bad import is kept only as the draft, as typing is).
   assert.deepEqual(await savedScene(), saved, 'the saved valid scene is untouched');
   assert.deepEqual(errors, [], `console errors: ${errors.join(' | ')}`);
+  await page.close();
+});
+
+test('an over-long share link and an over-large file are refused with the limit named', async () => {
+  const { page } = await openPage(browser, server.url);
+  await choosePreset(page, 'helix');
+  const valid = await pageState(page);
+  await page.goto(`${server.url}#scene=${'A'.repeat(250_000)}`);
+  await page.reload();
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.waitForFunction(() => document.body.dataset.busy === 'false');
+  const notice = await page.locator('#notice').textContent();
+  assert.match(notice, /the link is 2500\d\d characters long, the limit is 200000/);
+  assert.deepEqual((await pageState(page)).velocity, valid.velocity, 'fell back to the saved scene');
+
+  const big = path.join(fs.mkdtempSync(path.join(os.tmpdir(), 'velocurve-')), 'big.json');
+  fs.writeFileSync(big, `{"pad": "${'x'.repeat(1 << 20)}"}`);
+  await importFile(page, big);
+  await page.waitForFunction(() =>
+    /limit is 1048576/.test(document.querySelector('[role="alert"]').textContent),
+  );
+  assert.deepEqual((await pageState(page)).velocity, valid.velocity);
   await page.close();
 });

@@ -316,7 +316,7 @@ function main() {
       notice(`Imported ${name}.`);
       load(scene, { reframe: true });
     },
-    (e) => panel.showError(`scene: could not read the file: ${e.message}`),
+    (e) => panel.showError(`scene: ${e.message}`),
   );
   $('btn-csv').addEventListener('click', async () => {
     if (!current) return;

@@ -4,6 +4,8 @@
 
 const KEY = 'velocurve:v1';
 const HASH_KEY = 'scene';
+/** Longest share-link hash accepted, in characters (≈ 150 KB of scene JSON). */
+export const MAX_HASH_CHARS = 200_000;
 
 function toBase64Url(text) {
   const bytes = new TextEncoder().encode(text);
@@ -33,6 +35,9 @@ export function hashFor(scene) {
  * {scene} when it decodes, {error} when it is there but unreadable. */
 export function readHash(hash = location.hash) {
   const params = new URLSearchParams(hash.replace(/^#/, ''));
+  if (hash.length > MAX_HASH_CHARS) {
+    return { error: `the link is ${hash.length} characters long, the limit is ${MAX_HASH_CHARS}` };
+  }
   const raw = params.get(HASH_KEY);
   if (raw === null) return null;
   try {
