@@ -1,27 +1,19 @@
 // The bad-input corpus (tests/fixtures/bad/, shared with the CLI test): each file imported through
 // "Import scene" shows the core's one-line message naming the field in the role="alert" element,
 // and the page keeps the last valid scene (samples unchanged) and the saved state.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { startServer, launch, openPage, pageState, choosePreset } from './harness.mjs';
+import { openPage, pageState, choosePreset, useBrowser } from './harness.mjs';
 
 const BAD = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../fixtures/bad');
 const EXPECT = JSON.parse(fs.readFileSync(path.join(BAD, 'expect.json'), 'utf8'));
 
-let server;
-let browser;
-before(async () => {
-  server = await startServer();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+let server, browser;
+useBrowser((s) => ({ server, browser } = s));
 
 async function importFile(page, file) {
   const [chooser] = await Promise.all([

@@ -1,30 +1,11 @@
 // Editing the scene in the page: expressions, parameters, start point, Reverse, Method. Every
 // check compares data the page computed (window.__velocurve.state) before and after the edit.
-import { test, before, after, beforeEach } from 'node:test';
+import { test, beforeEach } from 'node:test';
 import assert from 'node:assert/strict';
-import {
-  startServer,
-  launch,
-  openPage,
-  pageState,
-  revision,
-  waitForRecompute,
-  choosePreset,
-} from './harness.mjs';
+import { pageState, revision, waitForRecompute, choosePreset, useBrowser } from './harness.mjs';
 
-let server;
-let browser;
-let page;
-let errors;
-before(async () => {
-  server = await startServer();
-  browser = await launch();
-  ({ page, errors } = await openPage(browser, server.url));
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+let server, browser, page, errors;
+useBrowser((s) => ({ server, browser, page, errors } = s), { open: true });
 beforeEach(async () => {
   await choosePreset(page, 'sphere-plane');
 });

@@ -4,6 +4,7 @@ import http from 'node:http';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { before, after } from 'node:test';
 import { chromium } from 'playwright-core';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
@@ -148,4 +149,22 @@ export function presetNames() {
     .filter((f) => f.endsWith('.json'))
     .map((f) => f.replace(/\.json$/, ''))
     .sort();
+}
+
+/** Register before/after hooks for one test file: a static server and a browser, and with
+ * `open` a page already loaded. `set` receives {server, browser, page?, errors?}, then the
+ * optional async `ready(s)` runs (one hook, so the order is certain). */
+export function useBrowser(set, { open = false, ready } = {}) {
+  const s = {};
+  before(async () => {
+    s.server = await startServer();
+    s.browser = await launch();
+    if (open) Object.assign(s, await openPage(s.browser, s.server.url));
+    set(s);
+    if (ready) await ready(s);
+  });
+  after(async () => {
+    await s.browser?.close();
+    await s.server?.close();
+  });
 }

@@ -1,18 +1,10 @@
 // The built page (web/dist) in headless Chromium: loads cleanly, draws both views.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, launch, openPage, nonBackgroundPixels, shotPath } from './harness.mjs';
+import { startServer, openPage, nonBackgroundPixels, shotPath, useBrowser } from './harness.mjs';
 
-let server;
-let browser;
-before(async () => {
-  server = await startServer();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+let server, browser;
+useBrowser((s) => ({ server, browser } = s));
 
 test('page loads with no console errors and renders both views', async () => {
   const { page, errors } = await openPage(browser, server.url);

@@ -1,22 +1,13 @@
 // The timeline: Play/Pause (its accessible name toggles), Space, ← and →, the scrub slider, and
 // keys being ignored while the user types in a field.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, launch, openPage, pageState, choosePreset } from './harness.mjs';
+import { pageState, choosePreset, useBrowser } from './harness.mjs';
 
-let server;
-let browser;
-let page;
-let errors;
-before(async () => {
-  server = await startServer();
-  browser = await launch();
-  ({ page, errors } = await openPage(browser, server.url));
-  await choosePreset(page, 'sphere-plane');
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
+let server, browser, page, errors;
+useBrowser((s) => ({ server, browser, page, errors } = s), {
+  open: true,
+  ready: (s) => choosePreset(s.page, 'sphere-plane'),
 });
 
 const frame = async () => (await pageState(page)).frame;

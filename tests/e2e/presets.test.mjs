@@ -1,34 +1,21 @@
 // Every preset scene (tests/fixtures/presets/*.json) loads in the page without an error, draws
 // both sequences and the arm, and leaves a screenshot tests/screenshots/preset-<name>.png.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import {
-  startServer,
-  launch,
-  openPage,
   nonBackgroundPixels,
   shotPath,
   pageState,
   choosePreset,
   presetNames,
   PRESET_DIR,
+  useBrowser,
 } from './harness.mjs';
 
-let server;
-let browser;
-let page;
-let errors;
-before(async () => {
-  server = await startServer();
-  browser = await launch();
-  ({ page, errors } = await openPage(browser, server.url));
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+let server, browser, page, errors;
+useBrowser((s) => ({ server, browser, page, errors } = s), { open: true });
 
 const names = presetNames();
 

@@ -1,28 +1,10 @@
 // The speed-profile editor, driven with a real mouse on its canvas.
-import { test, before, after, beforeEach } from 'node:test';
+import { test, beforeEach } from 'node:test';
 import assert from 'node:assert/strict';
-import {
-  startServer,
-  launch,
-  openPage,
-  pageState,
-  revision,
-  waitForRecompute,
-  choosePreset,
-} from './harness.mjs';
+import { pageState, revision, waitForRecompute, choosePreset, useBrowser } from './harness.mjs';
 
-let server;
-let browser;
-let page;
-before(async () => {
-  server = await startServer();
-  browser = await launch();
-  ({ page } = await openPage(browser, server.url));
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+let server, browser, page;
+useBrowser((s) => ({ server, browser, page } = s), { open: true });
 beforeEach(async () => {
   await choosePreset(page, 'sphere-plane');
 });

@@ -1,32 +1,16 @@
 // State is never lost: the URL hash restores the scene (also for a new visitor), a bad share
 // link falls back to the saved scene without touching localStorage, a half-typed expression
 // survives a reload, and scene JSON / CSV / BVH exports are what they claim to be.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { BVHLoader } from 'three/addons/loaders/BVHLoader.js';
-import {
-  startServer,
-  launch,
-  openPage,
-  pageState,
-  revision,
-  waitForRecompute,
-  choosePreset,
-} from './harness.mjs';
+import { openPage, pageState, revision, waitForRecompute, choosePreset, useBrowser } from './harness.mjs';
 
-let server;
-let browser;
-before(async () => {
-  server = await startServer();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+let server, browser;
+useBrowser((s) => ({ server, browser } = s));
 
 async function edit(page, action) {
   const r = await revision(page);
