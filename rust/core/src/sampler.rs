@@ -152,6 +152,16 @@ fn rule(kh: f64) -> (&'static [(f64, f64)], bool) {
 /// The sequences may travel at most this many times the longest substep in all.
 pub const MAX_TRAVEL_STEPS: f64 = 1e5;
 
+/// A solved quadrature node: its σ, the curve point and the unit tangent oriented along n.
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    sigma: f64,
+    p: DVec3,
+    k: DVec3,
+    /// ±1: eq. (3)'s raw k (∇g×∇q normalised) is `raw * k`.
+    raw: f64,
+}
+
 /// Most substeps one call to [`Marcher::advance`] may take.
 pub const MAX_SUBSTEPS: usize = 200_000;
 
@@ -251,26 +261,33 @@ impl<'a> Marcher<'a> {
         Err(Error::new(format!("gave up after {MAX_SUBSTEPS} substeps advancing from {}", fmt_point(st.p))))
     }
 
-    /// S(σ) = ∫₀^σ dσ'/|k·n| by Gauss–Legendre (see [`rule`]), with the plane solves seeded
-    /// from the second-order Taylor predictor pa + σn + ½σ²c.
-    fn arc(&self, pa: DVec3, n: DVec3, c: DVec3, sigma: f64) -> Option<f64> {
-        let (nodes, has_centre) = rule(sigma.abs() * c.length());
-        let node = |x: f64| -> Option<f64> {
-            let si = 0.5 * sigma * (1.0 + x);
-            let guess = pa + si * n + 0.5 * si * si * c;
-            let (_, k) = self.curve.solve_on_plane(guess, pa, n, si)?;
-            let kn = k.dot(n).abs();
-            (kn > 0.2).then(|| 1.0 / kn)
-        };
+    /// S(σ) = ∫₀^σ dσ'/|k·n| by Gauss–Legendre (see [`rule`]). The nodes are solved in order
+    /// along the curve, each seeded by a second-order step from the previous one
+    /// (p + τk + ½τ²c, τ = Δσ/|k·n|), so that Newton needs two iterations. Returns S and the last
+    /// node (σ, point, k oriented along n), which seeds the end point.
+    fn arc(&self, pa: DVec3, n: DVec3, c: DVec3, sigma: f64) -> Option<(f64, Node)> {
+        let (half, has_centre) = rule(sigma.abs() * c.length());
         let mut sum = 0.0;
-        for (i, &(x, w)) in nodes.iter().enumerate() {
-            if has_centre && i == 0 {
-                sum += w * node(0.0)?;
-            } else {
-                sum += w * (node(-x)? + node(x)?);
-            }
+        let mut prev = Node { sigma: 0.0, p: pa, k: n, raw: 1.0 };
+        // Nodes in increasing x: the negative half reversed, the centre, the positive half.
+        let neg = half.iter().rev().filter(|(x, _)| *x > 0.0).map(|&(x, w)| (-x, w));
+        let pos = half.iter().filter(|(x, _)| *x > 0.0 || has_centre).copied();
+        for (x, w) in neg.chain(pos) {
+            let node = self.next_node(&prev, pa, n, c, 0.5 * sigma * (1.0 + x))?;
+            sum += w / node.k.dot(n);
+            prev = node;
         }
-        Some(0.5 * sigma * sum)
+        Some((0.5 * sigma * sum, prev))
+    }
+
+    /// The curve point on the plane n·(x − pa) = σ, seeded from the node `prev`.
+    fn next_node(&self, prev: &Node, pa: DVec3, n: DVec3, c: DVec3, sigma: f64) -> Option<Node> {
+        let tau = (sigma - prev.sigma) / prev.k.dot(n);
+        let guess = prev.p + tau * prev.k + 0.5 * tau * tau * c;
+        let (p, k) = self.curve.solve_on_plane(guess, pa, n, sigma)?;
+        let raw = if k.dot(n) >= 0.0 { 1.0 } else { -1.0 };
+        let k = raw * k;
+        (k.dot(n) > 0.2).then_some(Node { sigma, p, k, raw })
     }
 
     /// One substep of arc length `h` from `pa` along the unit tangent `n`; `c` is the
@@ -279,23 +296,20 @@ impl<'a> Marcher<'a> {
         let kappa2 = c.length_squared();
         let mut sigma = h - kappa2 * h * h * h / 6.0;
         for _ in 0..6 {
-            let s = self.arc(pa, n, c, sigma)?;
-            let guess = pa + sigma * n + 0.5 * sigma * sigma * c;
-            let (pe, ke) = self.curve.solve_on_plane(guess, pa, n, sigma)?;
-            let kn = ke.dot(n).abs();
-            // f = dS/dσ = 1/|k·n|, f' = −(c·n)/|k·n|³ (c at the end approximated by c at pa).
+            let (s, last) = self.arc(pa, n, c, sigma)?;
+            let end = self.next_node(&last, pa, n, c, sigma)?;
+            let kn = end.k.dot(n);
+            // f = dS/dσ = 1/(k·n), f' = −(c·n)/(k·n)³ (c at the end approximated by c at pa).
             let f = 1.0 / kn;
-            let fp = -c.dot(n) * ke.dot(n).signum() / (kn * kn * kn);
+            let fp = -c.dot(n) / (kn * kn * kn);
             let r = h - s;
             // Solve r = f δ + ½ f' δ² for the small root δ.
             let d0 = r / f;
             let d = d0 - 0.5 * fp * d0 * d0 / f;
             if d.abs() <= 1e-5 * h {
-                if d == 0.0 {
-                    return Some((pe, ke));
-                }
-                let g2 = pe + d * ke * ke.dot(n).signum() * f;
-                return self.curve.solve_on_plane(g2, pa, n, sigma + d);
+                let fin = if d == 0.0 { end } else { self.next_node(&end, pa, n, c, sigma + d)? };
+                // Return k with the raw sign of eq. (3), as the caller tracks orientation.
+                return Some((fin.p, fin.raw * fin.k));
             }
             sigma += d;
         }
@@ -306,7 +320,7 @@ impl<'a> Marcher<'a> {
     pub fn arc_between(&self, pa: DVec3, n: DVec3, pb: DVec3) -> f64 {
         let sigma = n.dot(pb - pa);
         let c = self.curve.frame(pa).c;
-        self.arc(pa, n, c, sigma).unwrap_or(sigma)
+        self.arc(pa, n, c, sigma).map_or(sigma, |(s, _)| s)
     }
 
     /// A crossing lies within the substep from `pa` of length `h`: bisect on the sign of
