@@ -9,6 +9,8 @@ import { chromium } from 'playwright-core';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 export const DIST = path.join(ROOT, 'web/dist');
+export const THREE_DIR = path.join(ROOT, 'node_modules/three');
+export const E2E_DIR = path.join(ROOT, 'tests/e2e');
 export const SHOTS = path.join(ROOT, 'tests/screenshots');
 
 const TYPES = {
@@ -24,10 +26,20 @@ const TYPES = {
 
 /** Serve `dir` (default web/dist) on 127.0.0.1 at a free port. Optional `prefix` mounts it in a
  * sub-folder, to check relative asset paths. */
-export async function startServer({ dir = DIST, prefix = '/' } = {}) {
+export async function startServer({ dir = DIST, prefix = '/', mounts = {} } = {}) {
   const server = http.createServer((req, res) => {
     const url = new URL(req.url, 'http://x');
     let rel = decodeURIComponent(url.pathname);
+    // Test-only mounts, e.g. {'/__three/': node_modules/three}: served before the site.
+    for (const [at, root] of Object.entries(mounts)) {
+      if (rel.startsWith(at)) {
+        const file = path.join(root, rel.slice(at.length));
+        if (!file.startsWith(root) || !fs.existsSync(file) || fs.statSync(file).isDirectory()) break;
+        res.writeHead(200, { 'content-type': TYPES[path.extname(file)] ?? 'application/octet-stream' });
+        fs.createReadStream(file).pipe(res);
+        return;
+      }
+    }
     if (!rel.startsWith(prefix)) {
       res.writeHead(404).end('not found');
       return;

@@ -1,0 +1,70 @@
+// The page's "Export BVH" file, loaded in the browser by three.js's BVHLoader: the hierarchy is
+// shoulder → elbow → wrist → End Site, there is one frame per sample at 1/fps, and forward
+// kinematics by three.js (AnimationMixer + world matrices) puts the End Site on every velocity
+// sample within 1e-5.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import { startServer, launch, openPage, pageState, choosePreset, THREE_DIR, E2E_DIR } from './harness.mjs';
+
+let server;
+let browser;
+before(async () => {
+  server = await startServer({ mounts: { '/__three/': THREE_DIR, '/__test/': E2E_DIR } });
+  browser = await launch();
+});
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+for (const preset of ['sphere-plane', 'arm-24fps', 'viviani']) {
+  test(`BVHLoader: the exported hand tip follows the velocity samples (${preset})`, async () => {
+    const { page } = await openPage(browser, server.url);
+    await choosePreset(page, preset);
+    const st = await pageState(page);
+    const [dl] = await Promise.all([
+      page.waitForEvent('download'),
+      page.getByRole('button', { name: 'Export BVH', exact: true }).click(),
+    ]);
+    const text = fs.readFileSync(await dl.path(), 'utf8');
+    const check = await browser.newPage();
+    await check.goto(`${server.url}__test/bvh.html`);
+    const got = await check.evaluate(async (bvh) => {
+      const THREE = await import('three');
+      const { BVHLoader } = await import('three/addons/loaders/BVHLoader.js');
+      const { skeleton, clip } = new BVHLoader().parse(bvh);
+      const root = skeleton.bones[0];
+      const names = skeleton.bones.map((b) => b.name);
+      const end = skeleton.bones.find((b) => b.name === 'ENDSITE');
+      const mixer = new THREE.AnimationMixer(root);
+      // Play once and hold the last frame: a looping action would wrap t = duration to frame 0.
+      const action = mixer.clipAction(clip);
+      action.setLoop(THREE.LoopOnce, 1);
+      action.clampWhenFinished = true;
+      action.play();
+      const times = clip.tracks[0].times;
+      const tips = [];
+      const v = new THREE.Vector3();
+      for (let i = 0; i < times.length; i++) {
+        mixer.setTime(times[i]);
+        root.updateMatrixWorld(true);
+        end.getWorldPosition(v);
+        tips.push(v.x, v.y, v.z);
+      }
+      return { names, frames: times.length, dt: times[1] - times[0], tips };
+    }, text);
+    assert.deepEqual(got.names, ['shoulder', 'elbow', 'wrist', 'ENDSITE']);
+    assert.equal(got.frames, st.count, 'one BVH frame per sample');
+    assert.ok(Math.abs(got.dt - 1 / st.scene.fps) < 1e-6, `frame time ${got.dt}`);
+    let worst = 0;
+    for (let i = 0; i < st.velocity.length; i++)
+      worst = Math.max(worst, Math.abs(got.tips[i] - st.velocity[i]));
+    assert.ok(
+      worst < 1e-5,
+      `End Site off the velocity samples by ${worst}: first tips ${got.tips.slice(0, 6)}, samples ${st.velocity.slice(0, 6)}`,
+    );
+    await check.close();
+    await page.close();
+  });
+}
