@@ -4,7 +4,7 @@
 //! in the browser through the wasm layer, so the two measure the same code; `bench/run.mjs`
 //! times both and a plain-JavaScript baseline in one run (see `bench/README.md`).
 //!
-//! Every kernel works on one scene, [`SCENE_JSON`]: the torus preset cut by a tilted plane,
+//! Every kernel works on one scene, [`scene_json`]: the torus preset cut by a tilted plane,
 //! 240 frames (60 fps, 4 s). [`Bench::run`] runs a kernel once and returns a checksum (a finite
 //! number that depends on every result, so that nothing is optimised away and the layers can
 //! be compared); [`Bench::kernels`] says how many units (points, samples, meshes, …) one run
@@ -30,24 +30,20 @@ use crate::scene::Scene;
 use crate::trace::{trace_all, trace_component};
 use crate::Error;
 use glam::DVec3;
-use serde_json::{json, Value};
 
-/// The benchmark scene: the torus preset, cut by a tilted plane, 240 frames.
-pub const SCENE_JSON: &str = r#"{
-  "version": 1,
-  "surfaces": { "g": "(sqrt(x^2 + y^2) - R)^2 + z^2 - r^2", "q": "z - 0.3*x - 0.1" },
-  "params": { "R": 1, "r": 0.4 },
-  "start": [1, 0, 0.4],
-  "speed": {
-    "interp": "kochanek-bartels",
-    "knots": [[0, 0.8, 0, 0, 0], [2, 2.2, 0.3, 0, 0], [4, 0.8, 0, 0, 0]]
-  },
-  "fps": 60,
-  "duration": 4,
-  "method": "exact",
-  "bounds": [[-1.5, -1.5, -0.75], [1.5, 1.5, 0.75]],
-  "resolution": 64
-}"#;
+/// The benchmark scene: the torus preset (R = 1, tube radius r) cut by a tilted plane; 240
+/// frames at the full sizes (60 fps for 4 s).
+pub fn scene_json(fps: f64, duration: f64, r: f64) -> String {
+    format!(
+        r#"{{"version": 1,
+ "surfaces": {{"g": "(sqrt(x^2 + y^2) - R)^2 + z^2 - r^2", "q": "z - 0.3*x - 0.1"}},
+ "params": {{"R": 1, "r": {r}}},
+ "start": [1, 0, 0.4],
+ "speed": {{"interp": "kochanek-bartels", "knots": [[0, 0.8, 0, 0, 0], [2, 2.2, 0.3, 0, 0], [4, 0.8, 0, 0, 0]]}},
+ "fps": {fps}, "duration": {duration}, "method": "exact",
+ "bounds": [[-1.5, -1.5, -0.75], [1.5, 1.5, 0.75]], "resolution": 64}}"#
+    )
+}
 
 /// Chord tolerance of the traced curve relative to the box diagonal, and the seed grid of
 /// `trace_all`: the values the wasm layer's `traceCurve` uses.
@@ -115,14 +111,7 @@ fn sum3(p: DVec3) -> f64 {
 impl Bench {
     /// Prepare every kernel for the given sizes.
     pub fn new(sizes: Sizes) -> Result<Bench, Error> {
-        let mut v: Value = serde_json::from_str(SCENE_JSON).map_err(|e| Error::new(e.to_string()))?;
-        v["fps"] = json!(sizes.fps);
-        v["duration"] = json!(sizes.duration);
-        let variants = [0.40, 0.41].map(|r| {
-            let mut w = v.clone();
-            w["params"]["r"] = json!(r);
-            w.to_string()
-        });
+        let variants = [0.40, 0.41].map(|r| scene_json(sizes.fps, sizes.duration, r));
         let scene = Scene::from_json_str(&variants[0])?;
         let curve = scene.curve()?;
 
@@ -207,23 +196,34 @@ impl Bench {
         ]
     }
 
-    /// The sizes and scene, as JSON, for the JavaScript baseline (which must do the same work).
+    /// The scene, sizes, start and arc-length targets, as JSON, for the JavaScript baseline
+    /// (which must do the same work): `{"scene", "lattice", "maxStep", "start", "startTangent",
+    /// "velTargets", "velSpeeds" (v, v̇ per frame), "linTargets", "kernels": [{"name", "unit",
+    /// "count", "size"}]}`.
     pub fn spec_json(&self) -> String {
-        json!({
-            "scene": serde_json::from_str::<Value>(&self.variants[0]).unwrap_or(Value::Null),
-            "lattice": self.sizes.lattice,
-            "mesh": self.sizes.mesh,
-            "full": self.sizes.full,
-            "maxStep": self.scene.max_step(),
-            "start": self.start.p.to_array(),
-            "startTangent": self.start.t.to_array(),
-            "velTargets": self.vel_targets.iter().map(|t| t.1).collect::<Vec<f64>>(),
-            "linTargets": self.lin_targets,
-            "kernels": self.kernels().iter().map(|k| json!({
-                "name": k.name, "unit": k.unit, "count": k.count, "size": k.size
-            })).collect::<Vec<Value>>(),
-        })
-        .to_string()
+        let list = |v: &mut dyn Iterator<Item = f64>| v.map(|x| x.to_string()).collect::<Vec<_>>().join(",");
+        let kernels: Vec<String> = self
+            .kernels()
+            .iter()
+            .map(|k| {
+                format!(
+                    r#"{{"name":"{}","unit":"{}","count":{},"size":{}}}"#,
+                    k.name, k.unit, k.count, k.size
+                )
+            })
+            .collect();
+        format!(
+            r#"{{"scene":{},"lattice":{},"maxStep":{},"start":[{}],"startTangent":[{}],"velTargets":[{}],"velSpeeds":[{}],"linTargets":[{}],"kernels":[{}]}}"#,
+            self.variants[0],
+            self.sizes.lattice,
+            self.scene.max_step(),
+            list(&mut self.start.p.to_array().into_iter()),
+            list(&mut self.start.t.to_array().into_iter()),
+            list(&mut self.vel_targets.iter().map(|t| t.1)),
+            list(&mut self.vel_targets.iter().flat_map(|t| [t.2, t.3])),
+            list(&mut self.lin_targets.iter().copied()),
+            kernels.join(",")
+        )
     }
 
     /// Run kernel `name` once; returns its checksum.
@@ -389,7 +389,10 @@ mod tests {
             assert!(k.count > 0);
         }
         assert!(b.run("nope").is_err());
-        let spec: Value = serde_json::from_str(&b.spec_json()).unwrap();
+        let spec: serde_json::Value = serde_json::from_str(&b.spec_json()).unwrap();
         assert_eq!(spec["velTargets"].as_array().unwrap().len(), 11);
+        assert_eq!(spec["velSpeeds"].as_array().unwrap().len(), 22);
+        assert_eq!(spec["scene"]["params"]["r"], 0.4);
+        assert_eq!(spec["kernels"][5]["name"], "mesh_64");
     }
 }

@@ -492,12 +492,15 @@ struct Program {
     constant: Option<f64>,
 }
 
-/// Where the value of an op of the tape lives while compiling.
-#[derive(Clone, Copy, Debug)]
+/// Where the value of an op of the tape lives while compiling: nowhere (dead), a constant, a
+/// register of the lanes (or of the scalar program), or a register of a row's uniform part.
+#[derive(Clone, Copy, Debug, Default)]
 enum Slot {
+    #[default]
     Dead,
     C(f64),
     R(u32),
+    U(u32),
 }
 
 impl Program {
@@ -533,17 +536,17 @@ impl Program {
                 Op::PowI(a, n) => match slot(a) {
                     Slot::C(x) => Slot::C(apply_powi(x, n)),
                     Slot::R(r) => emit(Ins::PowI(r, n)),
-                    Slot::Dead => Slot::Dead,
+                    _ => Slot::Dead,
                 },
                 Op::F1(f, a) => match slot(a) {
                     Slot::C(x) => Slot::C(apply1(f, x)),
                     Slot::R(r) => emit(Ins::F1(f, r)),
-                    Slot::Dead => Slot::Dead,
+                    _ => Slot::Dead,
                 },
                 Op::F2(f, a, b) => match (slot(a), slot(b)) {
                     (Slot::C(x), Slot::C(y)) => Slot::C(apply2(f, x, y)),
                     (Slot::R(r), Slot::C(c)) => emit(Ins::F2C(f, r, c)),
-                    (Slot::C(c), Slot::R(r)) => emit(Ins::FC2(f, c, r)),
+                    (Slot::C(c), Slot::R(r)) => emit(with_constant_first(f, c, r)),
                     (Slot::R(ra), Slot::R(rb)) => emit(Ins::F2(f, ra, rb)),
                     _ => Slot::Dead,
                 },
@@ -557,6 +560,16 @@ impl Program {
         if self.constant.is_some() {
             self.ins.clear();
         }
+    }
+}
+
+/// The instruction for `f(c, r)`: `c + r` and `c·r` are turned around (IEEE addition and
+/// multiplication commute exactly, derivatives included), so that fewer kinds of instruction
+/// occur.
+fn with_constant_first(f: Func2, c: f64, r: u32) -> Ins {
+    match f {
+        Func2::Add | Func2::Mul => Ins::F2C(f, r, c),
+        _ => Ins::FC2(f, c, r),
     }
 }
 
@@ -604,6 +617,21 @@ fn exec<T: Scalar>(ins: Ins, regs: &[T], p: [f64; 3]) -> T {
 /// instruction (a few KB for `f64`), so it stays in the L1 cache.
 pub const LANES: usize = 64;
 
+/// The rarer instructions of the lanes, one lane at a time and not inlined into the lane loops
+/// (so that each of the 15 functions' derivatives is compiled once, not once per loop: code
+/// size is part of the page's budget).
+#[inline(never)]
+fn lane_slow<T: Scalar>(ins: Ins, a: T, b: T) -> T {
+    match ins {
+        Ins::PowI(_, m) => apply_powi(a, m),
+        Ins::F1(f, _) => apply1(f, a),
+        Ins::F2(f, _, _) => apply2(f, a, b),
+        Ins::F2C(f, _, c) => apply2c(f, a, c),
+        Ins::FC2(f, c, _) => apply2c_rev(f, c, a),
+        Ins::Var(_) => a,
+    }
+}
+
 /// `out[i] = f(a[i])` over the lanes.
 #[inline(always)]
 fn lanes1<T: Copy>(out: &mut [T], a: &[T], f: impl Fn(T) -> T) {
@@ -620,21 +648,97 @@ fn lanes2<T: Copy>(out: &mut [T], a: &[T], b: &[T], f: impl Fn(T, T) -> T) {
     }
 }
 
-/// Scratch space of the batch evaluators ([`Expr::eval_row`], [`Expr::eval_points`]): the
-/// register file and the row-specialised program. Reuse one per thread of work; nothing is
-/// allocated after the first call of a given size.
+/// The tape split for evaluation along grid rows (x varies, y and z are fixed per row): `uni`
+/// is what depends on y and z alone (evaluated once per row, on scalars), `lanes` what depends
+/// on x, with the operands it takes from `uni` written into its constants per row (`patches`).
+#[derive(Clone, Debug, Default)]
+struct RowPlan {
+    uni: Program,
+    lanes: Program,
+    /// (instruction of `lanes`, register of `uni`).
+    patches: Vec<(u32, u32)>,
+    result: Slot,
+}
+
+impl RowPlan {
+    fn compile(&mut self, ops: &[Op], live: &[bool], params: &[f64], slots: &mut Vec<Slot>) {
+        let (uni, lanes) = (&mut self.uni.ins, &mut self.lanes.ins);
+        uni.clear();
+        lanes.clear();
+        self.patches.clear();
+        slots.clear();
+        let push = |list: &mut Vec<Ins>, ins: Ins| {
+            list.push(ins);
+            list.len() as u32 - 1
+        };
+        for (op, &alive) in ops.iter().zip(live) {
+            if !alive {
+                slots.push(Slot::Dead);
+                continue;
+            }
+            let slot = |i: u32| slots[i as usize];
+            let s = match *op {
+                Op::Const(c) => Slot::C(c),
+                Op::Param(i) => Slot::C(params[i as usize]),
+                Op::Var(0) => Slot::R(push(lanes, Ins::Var(0))),
+                Op::Var(v) => Slot::U(push(uni, Ins::Var(v))),
+                Op::PowI(a, n) => match slot(a) {
+                    Slot::C(x) => Slot::C(apply_powi(x, n)),
+                    Slot::U(u) => Slot::U(push(uni, Ins::PowI(u, n))),
+                    Slot::R(r) => Slot::R(push(lanes, Ins::PowI(r, n))),
+                    Slot::Dead => Slot::Dead,
+                },
+                Op::F1(f, a) => match slot(a) {
+                    Slot::C(x) => Slot::C(apply1(f, x)),
+                    Slot::U(u) => Slot::U(push(uni, Ins::F1(f, u))),
+                    Slot::R(r) => Slot::R(push(lanes, Ins::F1(f, r))),
+                    Slot::Dead => Slot::Dead,
+                },
+                Op::F2(f, a, b) => match (slot(a), slot(b)) {
+                    (Slot::C(x), Slot::C(y)) => Slot::C(apply2(f, x, y)),
+                    (Slot::U(u), Slot::C(c)) => Slot::U(push(uni, Ins::F2C(f, u, c))),
+                    (Slot::C(c), Slot::U(u)) => Slot::U(push(uni, Ins::FC2(f, c, u))),
+                    (Slot::U(u), Slot::U(w)) => Slot::U(push(uni, Ins::F2(f, u, w))),
+                    (Slot::R(r), Slot::C(c)) => Slot::R(push(lanes, Ins::F2C(f, r, c))),
+                    (Slot::C(c), Slot::R(r)) => Slot::R(push(lanes, with_constant_first(f, c, r))),
+                    (Slot::R(r), Slot::R(w)) => Slot::R(push(lanes, Ins::F2(f, r, w))),
+                    (Slot::R(r), Slot::U(u)) => {
+                        let i = push(lanes, Ins::F2C(f, r, 0.0));
+                        self.patches.push((i, u));
+                        Slot::R(i)
+                    }
+                    (Slot::U(u), Slot::R(r)) => {
+                        let i = push(lanes, with_constant_first(f, 0.0, r));
+                        self.patches.push((i, u));
+                        Slot::R(i)
+                    }
+                    _ => Slot::Dead,
+                },
+            };
+            slots.push(s);
+        }
+        self.result = slots.last().copied().unwrap_or_default();
+    }
+}
+
+/// Scratch space of the batch evaluators ([`Expr::grid`], [`Expr::eval_points`]): the
+/// register files and the row plan. Reuse one per thread of work; nothing is allocated after
+/// the first call of a given size.
 #[derive(Clone, Debug, Default)]
 pub struct Batch<T> {
     regs: Vec<T>,
-    prog: Program,
+    plan: RowPlan,
+    uni: Vec<f64>,
+    row: Vec<f64>,
     slots: Vec<Slot>,
-    points: Vec<[f64; 3]>,
+    intervals: Vec<[f64; 2]>,
 }
 
-/// Run `prog` on up to [`LANES`] points at once: each instruction is decoded once per chunk and
-/// applied to every lane, so the dispatch cost of the interpreter is shared by the lanes and the
-/// lane loops of `f64` compile to straight (often vectorised) arithmetic.
-fn run_lanes<T: Scalar>(prog: &Program, points: &[[f64; 3]], out: &mut [T], regs: &mut Vec<T>) {
+/// Run `prog` on `count` points, up to [`LANES`] at once: each instruction is decoded once per
+/// chunk and applied to every lane, so the dispatch cost of the interpreter is shared by the
+/// lanes and the lane loops of `f64` compile to straight (often vectorised) arithmetic.
+/// `var(v, i)` is variable v at point i. The result is the last instruction.
+fn run_lanes<T: Scalar>(prog: &Program, var: impl Fn(u8, usize) -> T, out: &mut [T], regs: &mut Vec<T>) {
     if let Some(c) = prog.constant {
         out.fill(T::cst(c));
         return;
@@ -643,39 +747,172 @@ fn run_lanes<T: Scalar>(prog: &Program, points: &[[f64; 3]], out: &mut [T], regs
     if regs.len() < need {
         regs.resize(need, T::cst(0.0));
     }
-    for (pts, out) in points.chunks(LANES).zip(out.chunks_mut(LANES)) {
-        let n = pts.len();
+    for (chunk, out) in out.chunks_mut(LANES).enumerate() {
+        let n = out.len();
+        let base = chunk * LANES;
         for (k, ins) in prog.ins.iter().enumerate() {
             let (done, rest) = regs.split_at_mut(k * LANES);
             let o = &mut rest[..n];
             let reg = |a: u32| &done[a as usize * LANES..a as usize * LANES + n];
             match *ins {
                 Ins::Var(v) => {
-                    for (o, p) in o.iter_mut().zip(pts) {
-                        *o = T::var(v as usize, *p);
+                    for (j, o) in o.iter_mut().enumerate() {
+                        *o = var(v, base + j);
                     }
                 }
+                // The common instructions, inlined into their lane loops.
                 Ins::PowI(a, 2) => lanes1(o, reg(a), |x| apply_powi(x, 2)),
-                Ins::PowI(a, m) => lanes1(o, reg(a), |x| apply_powi(x, m)),
                 Ins::F1(Func1::Sqrt, a) => lanes1(o, reg(a), |x| apply1(Func1::Sqrt, x)),
-                Ins::F1(Func1::Neg, a) => lanes1(o, reg(a), |x| apply1(Func1::Neg, x)),
-                Ins::F1(f, a) => lanes1(o, reg(a), |x| apply1(f, x)),
                 Ins::F2(Func2::Add, a, b) => lanes2(o, reg(a), reg(b), T::add),
                 Ins::F2(Func2::Sub, a, b) => lanes2(o, reg(a), reg(b), T::sub),
                 Ins::F2(Func2::Mul, a, b) => lanes2(o, reg(a), reg(b), |x, y| apply2(Func2::Mul, x, y)),
-                Ins::F2(f, a, b) => lanes2(o, reg(a), reg(b), |x, y| apply2(f, x, y)),
                 Ins::F2C(Func2::Add, a, c) => lanes1(o, reg(a), |x| apply2c(Func2::Add, x, c)),
                 Ins::F2C(Func2::Sub, a, c) => lanes1(o, reg(a), |x| apply2c(Func2::Sub, x, c)),
                 Ins::F2C(Func2::Mul, a, c) => lanes1(o, reg(a), |x| apply2c(Func2::Mul, x, c)),
-                Ins::F2C(f, a, c) => lanes1(o, reg(a), |x| apply2c(f, x, c)),
-                Ins::FC2(Func2::Add, c, b) => lanes1(o, reg(b), |x| apply2c_rev(Func2::Add, c, x)),
                 Ins::FC2(Func2::Sub, c, b) => lanes1(o, reg(b), |x| apply2c_rev(Func2::Sub, c, x)),
-                Ins::FC2(Func2::Mul, c, b) => lanes1(o, reg(b), |x| apply2c_rev(Func2::Mul, c, x)),
-                Ins::FC2(f, c, b) => lanes1(o, reg(b), |x| apply2c_rev(f, c, x)),
+                // The rest, one call per lane.
+                Ins::PowI(a, _) | Ins::F1(_, a) | Ins::F2C(_, a, _) | Ins::FC2(_, _, a) => {
+                    lanes1(o, reg(a), |x| lane_slow(*ins, x, x))
+                }
+                Ins::F2(_, a, b) => lanes2(o, reg(a), reg(b), |x, y| lane_slow(*ins, x, y)),
             }
         }
         let last = (prog.ins.len() - 1) * LANES;
         out.copy_from_slice(&regs[last..last + n]);
+    }
+}
+
+/// `[lo, hi]` of `f(a, b)` over intervals, for the operations whose bounds are rigorous for the
+/// floating-point results: IEEE +, −, ×, ÷ and sqrt round correctly, rounding is monotone, so
+/// the computed value at any point of the box lies between the computed values at the corners
+/// that bound it. `None` for anything else (transcendental functions, ÷ by an interval that
+/// holds 0) and whenever NaN may occur.
+fn interval2(f: Func2, a: [f64; 2], b: [f64; 2]) -> Option<[f64; 2]> {
+    let corners = |g: fn(f64, f64) -> f64| {
+        let v = [g(a[0], b[0]), g(a[0], b[1]), g(a[1], b[0]), g(a[1], b[1])];
+        [v.iter().copied().fold(f64::INFINITY, f64::min), v.iter().copied().fold(f64::NEG_INFINITY, f64::max)]
+    };
+    let r = match f {
+        Func2::Add => [a[0] + b[0], a[1] + b[1]],
+        Func2::Sub => [a[0] - b[1], a[1] - b[0]],
+        Func2::Mul => corners(|x, y| x * y),
+        Func2::Div if b[0] > 0.0 || b[1] < 0.0 => corners(|x, y| x / y),
+        Func2::Min => [a[0].min(b[0]), a[1].min(b[1])],
+        Func2::Max => [a[0].max(b[0]), a[1].max(b[1])],
+        _ => return None,
+    };
+    (!r[0].is_nan() && !r[1].is_nan()).then_some(r)
+}
+
+/// `[lo, hi]` of a one-argument instruction over an interval (see [`interval2`]).
+fn interval1(ins: Ins, a: [f64; 2]) -> Option<[f64; 2]> {
+    let r = match ins {
+        Ins::F1(Func1::Neg, _) => [-a[1], -a[0]],
+        Ins::F1(Func1::Sqrt, _) if a[0] >= 0.0 => [a[0].sqrt(), a[1].sqrt()],
+        Ins::F1(Func1::Abs, _) => {
+            if a[0] >= 0.0 {
+                a
+            } else if a[1] <= 0.0 {
+                [-a[1], -a[0]]
+            } else {
+                [0.0, (-a[0]).max(a[1])]
+            }
+        }
+        // x^n by repeated multiplication: monotone in |x|, odd in x for odd n.
+        Ins::PowI(_, 0) => [1.0, 1.0],
+        Ins::PowI(_, n) if n > 0 && n % 2 == 1 => [ipow(a[0], n), ipow(a[1], n)],
+        Ins::PowI(_, n) if n > 0 => {
+            if a[0] >= 0.0 {
+                [ipow(a[0], n), ipow(a[1], n)]
+            } else if a[1] <= 0.0 {
+                [ipow(a[1], n), ipow(a[0], n)]
+            } else {
+                [0.0, ipow(a[0], n).max(ipow(a[1], n))]
+            }
+        }
+        Ins::F2C(f, _, c) => return interval2(f, a, [c, c]),
+        Ins::FC2(f, c, _) => return interval2(f, [c, c], a),
+        _ => return None,
+    };
+    (!r[0].is_nan() && !r[1].is_nan()).then_some(r)
+}
+
+/// A regular grid, evaluated one row (x varies; y, z fixed) at a time: see [`Expr::grid`].
+pub struct Grid<'a> {
+    origin: [f64; 3],
+    step: [f64; 3],
+    nx: usize,
+    batch: &'a mut Batch<f64>,
+    /// The row whose uniform part is in `batch.uni` and patched into the lanes.
+    current: Option<(usize, usize)>,
+}
+
+impl Grid<'_> {
+    /// Evaluate the part of row (j, k) that depends only on y and z, and patch it in.
+    fn set_row(&mut self, j: usize, k: usize) {
+        if self.current == Some((j, k)) {
+            return;
+        }
+        self.current = Some((j, k));
+        let y = self.origin[1] + self.step[1] * j as f64;
+        let z = self.origin[2] + self.step[2] * k as f64;
+        let Batch { plan, uni, .. } = &mut *self.batch;
+        for (i, &ins) in plan.uni.ins.iter().enumerate() {
+            let (done, rest) = uni.split_at_mut(i);
+            rest[0] = exec(ins, done, [0.0, y, z]);
+        }
+        for &(i, u) in &plan.patches {
+            if let Ins::F2C(_, _, c) | Ins::FC2(_, c, _) = &mut plan.lanes.ins[i as usize] {
+                *c = uni[u as usize];
+            }
+        }
+    }
+
+    /// The values of row (j, k): f(origin + step·(i, j, k)) for i < nx, the same numbers, bit for
+    /// bit, as [`Expr::eval`] at each point (the point computed in that order).
+    pub fn values(&mut self, j: usize, k: usize) -> &[f64] {
+        self.set_row(j, k);
+        let (x0, dx) = (self.origin[0], self.step[0]);
+        let Batch { regs, plan, uni, row, .. } = &mut *self.batch;
+        match plan.result {
+            Slot::R(_) => run_lanes(&plan.lanes, |_, i| x0 + dx * i as f64, row, regs),
+            Slot::U(u) => row.fill(uni[u as usize]),
+            Slot::C(c) => row.fill(c),
+            Slot::Dead => row.fill(f64::NAN),
+        }
+        row
+    }
+
+    /// Bounds lo ≤ v ≤ hi on every value [`Grid::values`] gives for row (j, k), none of them
+    /// NaN, by interval arithmetic over the row's x range. Rigorous for the computed values (see
+    /// [`interval2`]); `None` when the expression uses an operation without such bounds here
+    /// (anything but + − × ÷, sqrt, |·|, min, max and integer powers) or NaN may occur.
+    pub fn bounds(&mut self, j: usize, k: usize) -> Option<[f64; 2]> {
+        self.set_row(j, k);
+        let x = [self.origin[0], self.origin[0] + self.step[0] * (self.nx.max(1) - 1) as f64];
+        let x = [x[0].min(x[1]), x[0].max(x[1])];
+        let Batch { plan, uni, intervals, .. } = &mut *self.batch;
+        let r = match plan.result {
+            Slot::U(u) => [uni[u as usize]; 2],
+            Slot::C(c) => [c; 2],
+            Slot::Dead => return None,
+            Slot::R(_) => {
+                intervals.clear();
+                for &ins in &plan.lanes.ins {
+                    let at = |i: u32| intervals[i as usize];
+                    let r = match ins {
+                        Ins::Var(_) => x,
+                        Ins::F2(f, a, b) => interval2(f, at(a), at(b))?,
+                        Ins::PowI(a, _) | Ins::F1(_, a) | Ins::F2C(_, a, _) | Ins::FC2(_, _, a) => {
+                            interval1(ins, at(a))?
+                        }
+                    };
+                    intervals.push(r);
+                }
+                *intervals.last()?
+            }
+        };
+        (!r[0].is_nan() && !r[1].is_nan()).then_some(r)
     }
 }
 
@@ -765,24 +1002,31 @@ impl Expr {
         regs[ins.len() - 1]
     }
 
-    /// Values along one grid row, `out[i]` = f(x0 + i·dx, y, z): the same numbers, bit for bit,
-    /// as [`Expr::eval`] at each point, computed in batches of [`LANES`] points. The tape is
-    /// first specialised to the row (everything that depends only on y, z and the parameters
-    /// is computed once), so a row costs a fraction of `out.len()` single evaluations. This is
-    /// what meshing spends its time on.
-    pub fn eval_row(&self, x0: f64, dx: f64, y: f64, z: f64, out: &mut [f64], batch: &mut Batch<f64>) {
-        let Batch { regs, prog, slots, points } = batch;
-        prog.compile(&self.ops, &self.live, &self.params, [None, Some(y), Some(z)], slots);
-        points.clear();
-        points.extend((0..out.len()).map(|i| [x0 + dx * i as f64, y, z]));
-        run_lanes(prog, points, out, regs);
+    /// The regular grid origin + (i, j, k)·step with `nx` points per row, evaluated one row
+    /// (every i at fixed j, k) at a time by [`Grid::values`], with rigorous bounds per row from
+    /// [`Grid::bounds`]. The tape is split once for the whole grid: what depends only on y, z
+    /// and the parameters runs once per row, on scalars, and what depends on x runs in batches
+    /// of [`LANES`] points; the values are the same, bit for bit, as [`Expr::eval`] gives. This
+    /// is what meshing spends its time on.
+    pub fn grid<'a>(
+        &self,
+        origin: [f64; 3],
+        step: [f64; 3],
+        nx: usize,
+        batch: &'a mut Batch<f64>,
+    ) -> Grid<'a> {
+        let Batch { plan, uni, row, slots, .. } = &mut *batch;
+        plan.compile(&self.ops, &self.live, &self.params, slots);
+        row.resize(nx, 0.0);
+        uni.resize(plan.uni.ins.len(), 0.0);
+        Grid { origin, step, nx, batch, current: None }
     }
 
     /// [`Expr::eval_with`] at many points (values, or jets with `T` = [`Jet1`], [`Jet2`]), in
     /// batches of [`LANES`] points: the same numbers, faster.
     pub fn eval_points<T: Scalar>(&self, points: &[[f64; 3]], out: &mut [T], batch: &mut Batch<T>) {
         assert_eq!(points.len(), out.len(), "eval_points: one output per point");
-        run_lanes(&self.prog, points, out, &mut batch.regs);
+        run_lanes(&self.prog, |v, i| T::var(v as usize, points[i]), out, &mut batch.regs);
     }
 
     /// The value at `p`.
@@ -1270,7 +1514,7 @@ mod tests {
         assert!(Expr::parse("r + 1", &[("r", 1.0)]).unwrap().is_constant());
     }
 
-    const BATCH_CASES: [&str; 9] = [
+    const BATCH_CASES: [&str; 10] = [
         "(sqrt(x^2 + y^2) - R)^2 + z^2 - r^2",
         "z - 0.3*x - 0.1",
         "x^2*y + sin(x*z) - cos(y)^3 + x^-3 + 2^x",
@@ -1280,27 +1524,42 @@ mod tests {
         "max(x, 2*y) + min(z, -x) + min(R, x) + max(y, r) + r - x + (R*r)^2 * y",
         "y^2 + z - R",
         "sqrt(x)",
+        "x*y + z*x - y/x + atan2(z, x) + min(y, x) + pow(y + 2, x) + (z - y)^3 * x",
     ];
 
-    /// The row evaluator gives exactly the single-point values, including NaN outside the domain.
+    /// The grid evaluator gives exactly the single-point values, including NaN outside the
+    /// domain, and its bounds hold every value.
     #[test]
-    fn rows_match_single_points_bit_for_bit() {
-        for s in BATCH_CASES {
+    fn grids_match_single_points_bit_for_bit() {
+        let mut bounded = 0;
+        for s in
+            BATCH_CASES.iter().chain(&["x^3 - y*x + z", "-x^2 + 1/(y + 3) - abs(x - z) + max(x, y) - x*x*x"])
+        {
             let ex = Expr::parse(s, &[("R", 1.0), ("r", 0.4)]).unwrap();
             let mut batch = Batch::default();
-            for &(y, z) in &[(0.3, -0.2), (0.0, 0.0), (-1.25, 0.7)] {
-                let (x0, dx) = (-1.5, 3.0 / 150.0);
-                let mut row = vec![0.0; 151];
-                ex.eval_row(x0, dx, y, z, &mut row, &mut batch);
-                for (i, v) in row.iter().enumerate() {
-                    let w = ex.eval([x0 + dx * i as f64, y, z], &mut Vec::new());
-                    assert!(
-                        v.to_bits() == w.to_bits() || (v.is_nan() && w.is_nan()),
-                        "{s} at {i}: {v} vs {w}"
-                    );
+            let (o, st) = ([-1.5, -1.2, -0.75], [3.0 / 150.0, 0.6, 0.5]);
+            let mut grid = ex.grid(o, st, 151, &mut batch);
+            for k in 0..4 {
+                for j in 0..5 {
+                    let b = grid.bounds(j, k);
+                    let row = grid.values(j, k).to_vec();
+                    assert_eq!(row.len(), 151);
+                    for (i, v) in row.iter().enumerate() {
+                        let p = [o[0] + st[0] * i as f64, o[1] + st[1] * j as f64, o[2] + st[2] * k as f64];
+                        let w = ex.eval(p, &mut Vec::new());
+                        assert!(
+                            v.to_bits() == w.to_bits() || (v.is_nan() && w.is_nan()),
+                            "{s} at {p:?}: {v} vs {w}"
+                        );
+                        if let Some([lo, hi]) = b {
+                            assert!(lo <= *v && *v <= hi, "{s} at {p:?}: {v} outside [{lo}, {hi}]");
+                        }
+                    }
+                    bounded += usize::from(b.is_some());
                 }
             }
         }
+        assert!(bounded > 100, "bounds were given for {bounded} rows");
     }
 
     /// The batch evaluator of jets gives the single-point jets.
@@ -1331,9 +1590,9 @@ mod tests {
         let mut ex = Expr::parse("x + r^2 + sin(r)", &[("r", 1.0)]).unwrap();
         ex.set_param(0, 2.0);
         assert_eq!(ex.eval([1.0, 0.0, 0.0], &mut Vec::new()), 1.0 + 4.0 + 2f64.sin());
-        let mut row = [0.0; 3];
-        ex.eval_row(0.0, 1.0, 0.0, 0.0, &mut row, &mut Batch::default());
-        assert_eq!(row, [0.0, 1.0, 2.0].map(|x| x + 4.0 + 2f64.sin()));
+        let mut batch = Batch::default();
+        let mut grid = ex.grid([0.0; 3], [1.0; 3], 3, &mut batch);
+        assert_eq!(grid.values(0, 0), [0.0, 1.0, 2.0].map(|x| x + 4.0 + 2f64.sin()));
     }
 
     #[test]

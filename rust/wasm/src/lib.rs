@@ -3,6 +3,7 @@
 //! (copies; the handle keeps nothing borrowed). Errors become `JsError` with the core's
 //! one-line message. Call `free()` when the handle is no longer needed.
 
+mod bench;
 use js_sys::{Float32Array, Float64Array, Uint32Array};
 use velocurve_core::curve::Curve;
 use velocurve_core::sampler::{compare, Method, MethodErrors, Sample, Sampling};
