@@ -32,8 +32,8 @@ finish() {
 lint() {
   cargo fmt --all -- --check &&
     cargo clippy --workspace --all-targets --quiet -- -D warnings &&
-    cargo clippy -p velocurve-wasm --target wasm32-unknown-unknown --all-targets --quiet -- -D warnings &&
-    prettier --check --log-level warn web/src web/index.html tests scripts vite.config.js package.json
+    cargo clippy -p velocurve-wasm --target wasm32-unknown-unknown --all-targets --features bench --quiet -- -D warnings &&
+    prettier --check --log-level warn web/src web/index.html tests scripts bench vite.config.js package.json
 }
 wasm_browser_tests() {
   local args=()
@@ -49,4 +49,5 @@ step "a. format + lint (cargo fmt, clippy -D warnings, prettier)" lint
 step "b. cargo test --workspace" cargo test --workspace --quiet
 step "c. wasm-pack test --headless --chrome rust/wasm" wasm_browser_tests
 step "d. vite build + browser end-to-end tests" e2e
+step "e. benchmark harness smoke run (tiny sizes, no timing asserted)" node bench/run.mjs --smoke
 finish 0

@@ -406,9 +406,18 @@ function main() {
       const changed = sceneText(d) !== sceneText(valid);
       if (changed) await load(d);
     }
+    // Performance marks read by the benchmark (bench/page.mjs): the first rendered frame, and the
+    // main-thread time of every animation frame.
+    let first = true;
     views.renderer.setAnimationLoop((now) => {
+      const t0 = performance.now();
       timeline.tick(now);
       views.update();
+      performance.measure('velocurve:frame', { start: t0, end: performance.now() });
+      if (first) {
+        first = false;
+        performance.mark('velocurve:first-frame');
+      }
     });
     body.dataset.ready = 'true';
   }

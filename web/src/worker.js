@@ -33,8 +33,8 @@ function sequence(core, name) {
   const col = name === 'velocity' ? (c) => core.velocityColumn(c) : (c) => core.linearColumn(c);
   const positions = name === 'velocity' ? core.velocityPositions() : core.linearPositions();
   const count = positions.length / 3;
-  const frames = new Float64Array(count * FRAME_FLOATS);
-  for (let n = 0; n < count; n++) frames.set(core.frameData(name, n), n * FRAME_FLOATS);
+  // Every frame's data in one call (frameData for each frame, concatenated).
+  const frames = core.frameDataAll(name);
   let arm = null;
   if (typeof core.armPoses === 'function') {
     arm = core.armPoses(name);

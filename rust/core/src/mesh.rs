@@ -10,6 +10,11 @@
 //! the exact gradient ∇f/|∇f| of the expression at each vertex rather than the grid's finite
 //! differences. Output is packed to `f32` once, here, at the boundary to the renderer.
 //!
+//! Why not call the crate: measured with `npm run bench` (callgrind, native), meshing a torus
+//! through `fast-surface-nets` plus point-at-a-time evaluation took 214M instructions at 64³ and
+//! 1565M at 128³; this module takes 29M and 148M (7.3× and 10.6× fewer). The crate stays as a
+//! dev-dependency, the reference of the bit-for-bit test.
+//!
 //! The field is evaluated a grid row at a time ([`Expr::grid`]), and rows whose values provably
 //! keep one sign (interval bounds, [`Grid::bounds`]) are not evaluated unless a neighbouring row
 //! may differ. Cost: the field (~resolution³, less the rows skipped), then the vertices and the

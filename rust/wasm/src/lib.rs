@@ -3,6 +3,7 @@
 //! (copies; the handle keeps nothing borrowed). Errors become `JsError` with the core's
 //! one-line message. Call `free()` when the handle is no longer needed.
 
+#[cfg(feature = "bench")]
 mod bench;
 use js_sys::{Float32Array, Float64Array, Uint32Array};
 use velocurve_core::curve::Curve;
@@ -73,7 +74,9 @@ impl Velocurve {
         let curve = scene.curve().map_err(|e| JsError::new(e.message()))?;
         let sampling = scene.sample_with(&curve, scene.method).map_err(|e| JsError::new(e.message()))?;
         self.errors = if scene.method == Method::Exact {
-            compare(&curve, &sampling.velocity, &sampling.velocity, scene.max_step())
+            // The reference itself: only its residual is of interest.
+            let max_residual = sampling.velocity.iter().map(|s| s.residual).fold(0.0, f64::max);
+            MethodErrors { max_residual, ..MethodErrors::default() }
         } else {
             // The reference for the readout: the same scene sampled exactly.
             let exact = scene.sample_with(&curve, Method::Exact).map_err(|e| JsError::new(e.message()))?;
