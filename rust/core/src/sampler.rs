@@ -677,35 +677,28 @@ mod tests {
         assert!((a.y + b.y).abs() < 1e-12 && (a.x - b.x).abs() < 1e-12);
     }
 
+    /// The error of sampling `g = q = 0` from `start` for 1 s.
+    fn sample_err(g: &str, q: &str, start: DVec3) -> String {
+        let c = curve(g, q);
+        let sp = ramp(1.0, 1.0, 1.0);
+        let spec = SampleSpec {
+            curve: &c,
+            start,
+            reverse: false,
+            speed: &sp,
+            timing: Timing { fps: 24.0, duration: 1.0 },
+            method: Method::Exact,
+            max_step: 0.5,
+        };
+        sample(&spec).unwrap_err().to_string()
+    }
+
     #[test]
     fn tangent_surfaces_give_a_clear_error() {
         // Sphere touching the plane z = 1 at a single point.
-        let c = curve("x^2 + y^2 + z^2 - 1", "z - 1");
-        let sp = ramp(1.0, 1.0, 1.0);
-        let e = sample(&SampleSpec {
-            curve: &c,
-            start: DVec3::new(0.0, 0.0, 1.0),
-            reverse: false,
-            speed: &sp,
-            timing: Timing { fps: 24.0, duration: 1.0 },
-            method: Method::Exact,
-            max_step: 0.5,
-        })
-        .unwrap_err()
-        .to_string();
+        let e = sample_err("x^2 + y^2 + z^2 - 1", "z - 1", DVec3::new(0.0, 0.0, 1.0));
         assert!(e.contains("singular point of g=q=0"), "{e}");
-        let c = curve("x^2 + y^2 + z^2 - 1", "z - 0.6");
-        let e = sample(&SampleSpec {
-            curve: &c,
-            start: DVec3::new(0.0, 0.0, 0.6),
-            reverse: false,
-            speed: &sp,
-            timing: Timing { fps: 24.0, duration: 1.0 },
-            method: Method::Exact,
-            max_step: 0.5,
-        })
-        .unwrap_err()
-        .to_string();
+        let e = sample_err("x^2 + y^2 + z^2 - 1", "z - 0.6", DVec3::new(0.0, 0.0, 0.6));
         assert!(e.starts_with("start point (0, 0, 0.6) is not near the curve g=q=0: residual"), "{e}");
     }
 
