@@ -21,8 +21,8 @@ export function createArm(scene, layer, jointColor) {
   scene.add(group);
   const cyl = new THREE.CylinderGeometry(1, 1, 1, 20, 1); // along +y, centred
   const ball = new THREE.SphereGeometry(1, 20, 12);
-  const segMat = new THREE.MeshStandardMaterial({ color: SEGMENT, roughness: 0.5, metalness: 0.2 });
-  const jointMat = new THREE.MeshStandardMaterial({ color: jointColor, roughness: 0.4, metalness: 0.1 });
+  const segMat = new THREE.MeshLambertMaterial({ color: SEGMENT });
+  const jointMat = new THREE.MeshLambertMaterial({ color: jointColor });
   const segments = [0, 1, 2].map(() => new THREE.Mesh(cyl, segMat));
   const joints = [0, 1, 2, 3].map(() => new THREE.Mesh(ball, jointMat));
   const base = new THREE.Mesh(cyl, segMat);

@@ -22,14 +22,12 @@ const MAX_COMPONENTS = 32;
 const MAX_SINGULAR = 64;
 
 function surfaceMaterial(color) {
-  return new THREE.MeshStandardMaterial({
+  return new THREE.MeshLambertMaterial({
     color,
     transparent: true,
     opacity: 0.38,
     side: THREE.DoubleSide,
     depthWrite: false,
-    roughness: 0.6,
-    metalness: 0.0,
   });
 }
 
@@ -109,7 +107,7 @@ export function createObjects(scene) {
   }
 
   const markerGeo = new THREE.SphereGeometry(1, 16, 10);
-  const markerMat = new THREE.MeshStandardMaterial({ roughness: 0.45, metalness: 0.05 });
+  const markerMat = new THREE.MeshLambertMaterial();
   const markers = {};
   const seq = {};
   for (const [name, layer] of [
