@@ -228,26 +228,19 @@ function main() {
     .add(display, 'resolution', 8, 160, 1)
     .name('mesh resolution')
     .onFinishChange((r) => edit((d) => (d.resolution = r)));
-  gui
-    .add(display, 'surfaceG')
-    .name('surface g')
-    .onChange((v) => (objects.display.surfaceG = v));
-  gui
-    .add(display, 'surfaceQ')
-    .name('surface q')
-    .onChange((v) => (objects.display.surfaceQ = v));
-  gui
-    .add(display, 'opacity', 0.05, 1, 0.01)
-    .name('surface opacity')
-    .onChange((v) => (objects.display.opacity = v));
-  gui
-    .add(display, 'otherComponents')
-    .name('other components')
-    .onChange((v) => (objects.display.otherComponents = v));
-  gui
-    .add(display, 'markers')
-    .name('sample markers')
-    .onChange((v) => (objects.display.markers = v));
+  // Toggles that only set the objects' display flag of the same name.
+  for (const [key, label, ...range] of [
+    ['surfaceG', 'surface g'],
+    ['surfaceQ', 'surface q'],
+    ['opacity', 'surface opacity', 0.05, 1, 0.01],
+    ['otherComponents', 'other components'],
+    ['markers', 'sample markers'],
+  ]) {
+    gui
+      .add(display, key, ...range)
+      .name(label)
+      .onChange((v) => (objects.display[key] = v));
+  }
   gui
     .add(display, 'markerSize', 0.3, 3, 0.05)
     .name('marker size')

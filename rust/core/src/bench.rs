@@ -19,15 +19,15 @@
 //! | `sample_taylor` | eq. (10) per frame, as [`crate::sampler`] does for `taylor` |
 //! | `mesh_64`, `mesh_128` | one surface (g) meshed at 64³ / 128³ cells ([`Mesher`]) |
 //! | `ik` | the arm solved for both sequences ([`solve_sequence`]) |
-//! | `full_64`, `full_96` | a full recompute after a parameter change, as the page's worker does it: parse and validate the scene, sample both sequences, the method-error readout, the arm for both, both surfaces meshed, the curve traced (`trace_all` + `trace_component`) |
+//! | `full_64`, `full_96` | a full recompute after a parameter change, as the page's worker does it: parse and validate the scene, sample both sequences, the method-error readout, the arm for both, both surfaces meshed, the curve traced (`trace_scene`) |
 
 use crate::curve::{Curve, SINGULAR_SIGMA};
 use crate::expr::{Expr, Jet2};
 use crate::ik::{solve_sequence, ArmConfig, Target};
 use crate::mesh::Mesher;
-use crate::sampler::{compare, MarchState, Marcher};
+use crate::sampler::{MarchState, Marcher};
 use crate::scene::Scene;
-use crate::trace::{trace_all, trace_component};
+use crate::trace::trace_scene;
 use crate::Error;
 use glam::DVec3;
 
@@ -44,11 +44,6 @@ pub fn scene_json(fps: f64, duration: f64, r: f64) -> String {
  "bounds": [[-1.5, -1.5, -0.75], [1.5, 1.5, 0.75]], "resolution": 64}}"#
     )
 }
-
-/// Chord tolerance of the traced curve relative to the box diagonal, and the seed grid of
-/// `trace_all`: the values the wasm layer's `traceCurve` uses.
-pub const TRACE_TOL: f64 = 2e-5;
-pub const TRACE_GRID: u32 = 20;
 
 /// Problem sizes of one benchmark run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -352,7 +347,7 @@ impl Bench {
         let scene = Scene::from_json_str(&self.variants[self.flip])?;
         let curve = scene.curve()?;
         let sampling = scene.sample_with(&curve, scene.method)?;
-        let errors = compare(&curve, &sampling.velocity, &sampling.velocity, scene.max_step());
+        let errors = scene.method_errors(&curve, &sampling)?;
         let arm = scene.arm_poses(&curve, &sampling);
         // meshSurface(0), meshSurface(1).
         let mut sum = errors.max_residual;
@@ -361,15 +356,8 @@ impl Bench {
             sum += (m.positions.len() + m.indices.len()) as f64;
         }
         // traceCurve.
-        let b = scene.bounds;
-        let tol = TRACE_TOL * (b[1] - b[0]).length();
-        let mut all = trace_all(&curve, &b, TRACE_GRID, tol);
-        let active = trace_component(&curve, scene.start, &b, tol)?;
-        let near = (b[1] - b[0]).length() / 30.0;
-        all.retain(|pl| {
-            !pl.points.iter().take(64).any(|q| active.points.iter().any(|a| (*a - *q).length() < near))
-        });
-        sum += (all.len() + active.points.len()) as f64;
+        let all = trace_scene(&curve, &scene.bounds, scene.start)?;
+        sum += all.iter().map(|pl| pl.points.len()).sum::<usize>() as f64;
         sum += arm.velocity.iter().chain(&arm.linear).map(|p| sum3(p.tip)).sum::<f64>();
         Ok(sum)
     }

@@ -20,7 +20,7 @@ use crate::expr::MAX_EXPR_LEN;
 use crate::ik::{solve_sequence, ArmConfig, ArmPose, Target};
 use crate::mesh::MAX_RESOLUTION;
 use crate::sampler::Sample;
-use crate::sampler::{sample, Method, SampleSpec, Sampling, Timing};
+use crate::sampler::{compare, sample, Method, MethodErrors, SampleSpec, Sampling, Timing};
 use crate::speed::{Interp, Knot, SpeedProfile, MAX_KNOTS};
 use crate::surface::Surface;
 use crate::Error;
@@ -352,6 +352,18 @@ impl Scene {
             v["arm"] = arm.to_json();
         }
         v
+    }
+
+    /// The readout of `sampling`'s method against the exact one (the page's error line): for
+    /// `exact` itself only the max residual; otherwise the scene is also sampled exactly and
+    /// compared frame by frame ([`compare`]).
+    pub fn method_errors(&self, curve: &Curve, sampling: &Sampling) -> Result<MethodErrors, Error> {
+        if sampling.method == Method::Exact {
+            let max_residual = sampling.velocity.iter().map(|s| s.residual).fold(0.0, f64::max);
+            return Ok(MethodErrors { max_residual, ..MethodErrors::default() });
+        }
+        let exact = self.sample_with(curve, Method::Exact)?;
+        Ok(compare(curve, &sampling.velocity, &exact.velocity, self.max_step()))
     }
 
     /// Solve the arm for both sequences: targets are the samples, with the curve's k (travel

@@ -111,8 +111,31 @@ pub fn trace_component(
     Ok(Polyline { points, closed: false })
 }
 
-/// Every component of the curve inside `bounds`, seeded from a `grid`³ lattice of cells.
-pub fn trace_all(curve: &Curve, bounds: &[DVec3; 2], grid: u32, tol: f64) -> Vec<Polyline> {
+/// Chord tolerance of the display trace, relative to the box diagonal ([`trace_scene`]).
+pub const TRACE_TOL: f64 = 2e-5;
+/// Seed lattice of the display trace ([`trace_scene`]).
+pub const TRACE_GRID: u32 = 20;
+
+/// The display trace of a scene's curve: the component through `start` first (index 0, the
+/// active one), then every other component inside `bounds`, with chord tolerance
+/// [`TRACE_TOL`] × the box diagonal.
+pub fn trace_scene(curve: &Curve, bounds: &[DVec3; 2], start: DVec3) -> Result<Vec<Polyline>, Error> {
+    let tol = TRACE_TOL * (bounds[1] - bounds[0]).length();
+    let active = trace_component(curve, start, bounds, tol)?;
+    Ok(trace_all(curve, bounds, TRACE_GRID, tol, vec![active]))
+}
+
+/// Every component of the curve inside `bounds`, seeded from a `grid`³ lattice of cells, after
+/// the components already `known` (returned first, unchanged): a seed within a cell of a
+/// component found so far is not traced again, so each component is traced once. Components
+/// that only touch one another, as at a crossing, are still found from their other cells.
+pub fn trace_all(
+    curve: &Curve,
+    bounds: &[DVec3; 2],
+    grid: u32,
+    tol: f64,
+    known: Vec<Polyline>,
+) -> Vec<Polyline> {
     let n = grid.clamp(2, 64) as usize;
     let step = (bounds[1] - bounds[0]) / n as f64;
     let m = n + 1;
@@ -129,7 +152,7 @@ pub fn trace_all(curve: &Curve, bounds: &[DVec3; 2], grid: u32, tol: f64) -> Vec
         }
     }
     let cell = step.length();
-    let mut out: Vec<Polyline> = Vec::new();
+    let mut out = known;
     let changes = |v: &[f64], x: usize, y: usize, z: usize| {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for dz in 0..2 {
@@ -202,7 +225,7 @@ mod tests {
         // Sphere ∩ (z² = 0.25): two circles z = ±0.5.
         let c = curve("x^2 + y^2 + z^2 - 1", "z^2 - 0.25");
         let b = [DVec3::splat(-1.5), DVec3::splat(1.5)];
-        let all = trace_all(&c, &b, 16, 1e-4);
+        let all = trace_all(&c, &b, 16, 1e-4, Vec::new());
         assert_eq!(all.len(), 2, "{} components", all.len());
         assert!(all.iter().all(|p| p.closed));
         // A line (two planes) is open and leaves the box at both ends.

@@ -7,14 +7,11 @@
 mod bench;
 use js_sys::{Float32Array, Float64Array, Uint32Array};
 use velocurve_core::curve::Curve;
-use velocurve_core::sampler::{compare, Method, MethodErrors, Sample, Sampling};
+use velocurve_core::sampler::{Method, MethodErrors, Sample, Sampling};
 use velocurve_core::scene::ArmSequences;
-use velocurve_core::trace::{trace_all, trace_component, Polyline};
+use velocurve_core::trace::{trace_scene, Polyline};
 use velocurve_core::{Mesh, Mesher, Scene};
 use wasm_bindgen::prelude::*;
-
-/// Chord tolerance of the displayed curve, relative to the scene box diagonal.
-const TRACE_TOL: f64 = 2e-5;
 
 /// A scene and its samples, meshes and traced curve.
 #[wasm_bindgen]
@@ -39,6 +36,19 @@ impl Default for Velocurve {
 fn flat(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> Float64Array {
     let v: Vec<f64> = samples.iter().map(f).collect();
     Float64Array::from(&v[..])
+}
+
+/// One per-frame value of `samples` by name.
+fn column(samples: &[Sample], name: &str) -> Result<Float64Array, JsError> {
+    let f: fn(&Sample) -> f64 = match name {
+        "t" => |s| s.t,
+        "s" => |s| s.s,
+        "v" => |s| s.v,
+        "vdot" => |s| s.vdot,
+        "residual" => |s| s.residual,
+        _ => return Err(JsError::new(&format!("unknown column '{name}'"))),
+    };
+    Ok(flat(samples, f))
 }
 
 fn positions(samples: &[Sample]) -> Float64Array {
@@ -73,15 +83,7 @@ impl Velocurve {
         let scene = Scene::from_json_str(json).map_err(|e| JsError::new(e.message()))?;
         let curve = scene.curve().map_err(|e| JsError::new(e.message()))?;
         let sampling = scene.sample_with(&curve, scene.method).map_err(|e| JsError::new(e.message()))?;
-        self.errors = if scene.method == Method::Exact {
-            // The reference itself: only its residual is of interest.
-            let max_residual = sampling.velocity.iter().map(|s| s.residual).fold(0.0, f64::max);
-            MethodErrors { max_residual, ..MethodErrors::default() }
-        } else {
-            // The reference for the readout: the same scene sampled exactly.
-            let exact = scene.sample_with(&curve, Method::Exact).map_err(|e| JsError::new(e.message()))?;
-            compare(&curve, &sampling.velocity, &exact.velocity, scene.max_step())
-        };
+        self.errors = scene.method_errors(&curve, &sampling).map_err(|e| JsError::new(e.message()))?;
         self.arm = Some(scene.arm_poses(&curve, &sampling));
         self.scene = Some(scene);
         self.curve = Some(curve);
@@ -126,28 +128,13 @@ impl Velocurve {
     /// Per-frame values of the velocity sequence: `t`, `s`, `v`, `vdot` or `residual`.
     #[wasm_bindgen(js_name = velocityColumn)]
     pub fn velocity_column(&self, name: &str) -> Result<Float64Array, JsError> {
-        let v = &self.sampling()?.velocity;
-        Ok(match name {
-            "t" => flat(v, |s| s.t),
-            "s" => flat(v, |s| s.s),
-            "v" => flat(v, |s| s.v),
-            "vdot" => flat(v, |s| s.vdot),
-            "residual" => flat(v, |s| s.residual),
-            _ => return Err(JsError::new(&format!("unknown column '{name}'"))),
-        })
+        column(&self.sampling()?.velocity, name)
     }
 
-    /// Per-frame values of the linear sequence: `t`, `s`, `v` or `residual`.
+    /// Per-frame values of the linear sequence: `t`, `s`, `v`, `vdot` (0) or `residual`.
     #[wasm_bindgen(js_name = linearColumn)]
     pub fn linear_column(&self, name: &str) -> Result<Float64Array, JsError> {
-        let v = &self.sampling()?.linear;
-        Ok(match name {
-            "t" => flat(v, |s| s.t),
-            "s" => flat(v, |s| s.s),
-            "v" => flat(v, |s| s.v),
-            "residual" => flat(v, |s| s.residual),
-            _ => return Err(JsError::new(&format!("unknown column '{name}'"))),
-        })
+        column(&self.sampling()?.linear, name)
     }
 
     /// The chosen method's errors against the exact method:
@@ -239,23 +226,7 @@ impl Velocurve {
         let (Some(scene), Some(curve)) = (&self.scene, &self.curve) else {
             return Err(JsError::new("no scene loaded"));
         };
-        let b = scene.bounds;
-        let tol = TRACE_TOL * (b[1] - b[0]).length();
-        let mut all = trace_all(curve, &b, 20, tol);
-        let active = trace_component(curve, scene.start, &b, tol).map_err(|e| JsError::new(e.message()))?;
-        // Replace the component through the start by the trace from the start: drop every
-        // traced component that mostly lies on it (components that only touch it, as at a
-        // crossing, stay).
-        let near = (b[1] - b[0]).length() / 200.0;
-        let on_active =
-            |q: &velocurve_core::glam::DVec3| active.points.iter().any(|a| (*a - *q).length() < near);
-        all.retain(|pl| {
-            let step = (pl.points.len() / 64).max(1);
-            let probe: Vec<_> = pl.points.iter().step_by(step).collect();
-            let on = probe.iter().filter(|q| on_active(q)).count();
-            2 * on < probe.len()
-        });
-        all.insert(0, active);
+        let all = trace_scene(curve, &scene.bounds, scene.start).map_err(|e| JsError::new(e.message()))?;
         self.active = 0;
         self.polylines = all;
         Ok(self.polylines.len())
