@@ -9,7 +9,7 @@ fuzz_target!(|data: &[u8]| {
     let scene = match Scene::from_json_str(text) {
         Ok(s) => s,
         Err(e) => {
-            assert!(!e.message().contains('\n'));
+            assert!(!e.to_string().contains('\n'));
             return;
         }
     };
@@ -36,6 +36,6 @@ fuzz_target!(|data: &[u8]| {
                 assert!(p.tip.is_finite() && p.distance.is_finite(), "non-finite pose");
             }
         }
-        Err(e) => assert!(!e.message().contains('\n')),
+        Err(e) => assert!(!e.to_string().contains('\n')),
     }
 });

@@ -13,7 +13,7 @@ pub struct BenchKernels {
 }
 
 fn js(e: velocurve_core::Error) -> JsError {
-    JsError::new(e.message())
+    JsError::new(&e.to_string())
 }
 
 #[wasm_bindgen]

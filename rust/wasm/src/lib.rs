@@ -80,10 +80,10 @@ impl Velocurve {
     /// previous scene stays loaded and the error's message names the field.
     #[wasm_bindgen(js_name = setScene)]
     pub fn set_scene(&mut self, json: &str) -> Result<(), JsError> {
-        let scene = Scene::from_json_str(json).map_err(|e| JsError::new(e.message()))?;
-        let curve = scene.curve().map_err(|e| JsError::new(e.message()))?;
-        let sampling = scene.sample_with(&curve, scene.method).map_err(|e| JsError::new(e.message()))?;
-        self.errors = scene.method_errors(&curve, &sampling).map_err(|e| JsError::new(e.message()))?;
+        let scene = Scene::from_json_str(json).map_err(|e| JsError::new(&e.to_string()))?;
+        let curve = scene.curve().map_err(|e| JsError::new(&e.to_string()))?;
+        let sampling = scene.sample_with(&curve, scene.method).map_err(|e| JsError::new(&e.to_string()))?;
+        self.errors = scene.method_errors(&curve, &sampling).map_err(|e| JsError::new(&e.to_string()))?;
         self.arm = Some(scene.arm_poses(&curve, &sampling));
         self.scene = Some(scene);
         self.curve = Some(curve);
@@ -199,7 +199,7 @@ impl Velocurve {
             return Err(JsError::new("no scene loaded"));
         };
         let s = if which == 0 { &curve.g } else { &curve.q };
-        self.mesh = self.mesher.mesh(s, scene.bounds, resolution).map_err(|e| JsError::new(e.message()))?;
+        self.mesh = self.mesher.mesh(s, scene.bounds, resolution).map_err(|e| JsError::new(&e.to_string()))?;
         Ok(())
     }
 
@@ -226,7 +226,7 @@ impl Velocurve {
         let (Some(scene), Some(curve)) = (&self.scene, &self.curve) else {
             return Err(JsError::new("no scene loaded"));
         };
-        let all = trace_scene(curve, &scene.bounds, scene.start).map_err(|e| JsError::new(e.message()))?;
+        let all = trace_scene(curve, &scene.bounds, scene.start).map_err(|e| JsError::new(&e.to_string()))?;
         self.active = 0;
         self.polylines = all;
         Ok(self.polylines.len())
