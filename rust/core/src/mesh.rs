@@ -42,7 +42,9 @@ pub struct Mesh {
     pub indices: Vec<u32>,
 }
 
-/// Reusable buffers so that re-meshing after a parameter change does not reallocate.
+/// Scratch buffers kept from one [`Mesher::mesh`] call to the next. They only grow: a call
+/// allocates the three buffers of the returned [`Mesh`], and scratch only where the grid, the
+/// compiled expression or the mesh is larger than in every earlier call.
 #[derive(Default)]
 pub struct Mesher {
     field: Vec<f32>,
