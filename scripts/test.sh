@@ -31,7 +31,7 @@ finish() {
 
 lint() {
   cargo fmt --all -- --check &&
-    cargo clippy --workspace --all-targets --quiet -- -D warnings &&
+    cargo clippy --workspace --all-targets --all-features --quiet -- -D warnings &&
     cargo clippy -p velocurve-wasm --target wasm32-unknown-unknown --all-targets --features bench --quiet -- -D warnings &&
     prettier --check --log-level warn web/src web/index.html tests scripts bench vite.config.js package.json
 }
@@ -46,7 +46,7 @@ e2e() {
 
 step "setup (toolchain, npm ci, Chromium, wasm build)" bash scripts/setup.sh --browser
 step "a. format + lint (cargo fmt, clippy -D warnings, prettier)" lint
-step "b. cargo test --workspace" cargo test --workspace --quiet
+step "b. cargo test --workspace --all-features" cargo test --workspace --all-features --quiet
 step "c. wasm-pack test --headless --chrome rust/wasm" wasm_browser_tests
 step "d. vite build + browser end-to-end tests" e2e
 step "e. benchmark harness smoke run (tiny sizes, no timing asserted)" node bench/run.mjs --smoke

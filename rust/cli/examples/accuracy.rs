@@ -141,7 +141,7 @@ fn main() {
                     method,
                     max_step: 0.5,
                 };
-                let out = match sample(&spec) {
+                let out = match sample(&spec, false) {
                     Ok(o) => o,
                     Err(e) => {
                         println!("| {} | {} | {fps} | error: {e} | | |", k.name, method.name());

@@ -2,10 +2,10 @@
 //! browser benchmark runs as wasm. `npm run bench` runs this and the browser side in one go.
 //!
 //! ```sh
-//! cargo run --release -p velocurve-cli --example bench                 # table
-//! cargo run --release -p velocurve-cli --example bench -- --json       # JSON for bench/run.mjs
-//! cargo run --release -p velocurve-cli --example bench -- --smoke      # tiny sizes, 1 repetition
-//! cargo run --release -p velocurve-cli --example bench -- --kernel mesh_64 --reps 3   # profiling
+//! cargo run --release -p velocurve-cli --features bench --example bench                 # table
+//! cargo run --release -p velocurve-cli --features bench --example bench -- --json       # JSON for bench/run.mjs
+//! cargo run --release -p velocurve-cli --features bench --example bench -- --smoke      # tiny sizes, 1 repetition
+//! cargo run --release -p velocurve-cli --features bench --example bench -- --kernel mesh_64 --reps 3   # profiling
 //! ```
 //! Method: one warm-up run, then the kernel is run `inner` times per repetition so that a
 //! repetition lasts at least `--rep-ms` (default 20 ms), for as many repetitions as fit in

@@ -59,18 +59,18 @@ fn main() {
         (0..MAX_KNOTS).map(|i| format!("[{}, {}]", i as f64 * 0.002, 1.0 + (i % 7) as f64 * 0.1)).collect();
     let ks = format!("[{}]", knots.join(", "));
     let (s, t) = time(|| Scene::from_json_str(&scene("", "x^2 + y^2 + z^2 - 1", &ks)).unwrap());
-    let (_, t2) = time(|| s.sample().unwrap());
+    let (_, t2) = time(|| s.solve().unwrap());
     println!(
-        "| knots | {MAX_KNOTS} | validate {t:.2} ms; sample {} frames {t2:.1} ms |",
+        "| knots | {MAX_KNOTS} | validate {t:.2} ms; solve {} frames {t2:.1} ms |",
         s.timing().frames()
     );
     let frames = format!(", \"fps\": 100, \"duration\": {}", MAX_FRAMES / 100);
     let (s, _) = time(|| {
         Scene::from_json_str(&scene(&frames, "x^2 + y^2 + z^2 - 1", "[[0, 0.02], [1000, 0.02]]")).unwrap()
     });
-    let (out, t) = time(|| s.sample().unwrap());
+    let (out, t) = time(|| s.solve().unwrap());
     println!(
-        "| frames per sequence | {MAX_FRAMES} | exact + linear sampling {t:.0} ms ({} samples each), output JSON ≈ {} MB |",
+        "| frames per sequence | {MAX_FRAMES} | solve (exact + linear sampling, arm, trace) {t:.0} ms ({} samples each), output JSON ≈ {} MB |",
         out.velocity.len(),
         out.velocity.len() * 190 / 1_000_000
     );

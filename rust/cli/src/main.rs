@@ -1,12 +1,13 @@
-//! `velocurve`: scene file in, samples (JSON or CSV) or BVH out.
+//! `velocurve`: scene file in, samples (JSON or CSV) or BVH out. Every command solves the
+//! scene once ([`Scene::solve`]) and prints one of the solution's writers.
 //!
-//! Exit codes: 0 success, 2 bad input (one line on stderr naming the field), 1 I/O failure.
+//! Exit codes: 0 success; 2 bad input, including a scene file that cannot be read (one line on
+//! stderr naming the field); 1 the output could not be written (e.g. a closed pipe or a full
+//! disk).
 
-use serde_json::{json, Value};
 use std::io::{Read, Write};
 use std::process::ExitCode;
-use velocurve_core::scene::ArmSequences;
-use velocurve_core::{ArmPose, Sample, Sampling, Scene};
+use velocurve_core::{Scene, Sequence};
 
 const HELP: &str = "velocurve: velocity interpolation along implicit curves g = q = 0
 
@@ -29,7 +30,6 @@ EXIT CODES:
 enum Failure {
     Usage(String),
     Input(String),
-    Io(String),
 }
 
 fn read_scene(path: &str) -> Result<String, Failure> {
@@ -42,58 +42,9 @@ fn read_scene(path: &str) -> Result<String, Failure> {
     };
     res.map_err(|e| match e.kind() {
         std::io::ErrorKind::InvalidData => Failure::Input(format!("scene: {path} is not UTF-8 text")),
-        _ => Failure::Io(format!("cannot read {path}: {e}")),
+        _ => Failure::Input(format!("cannot read {path}: {e}")),
     })?;
     Ok(text)
-}
-
-fn sample_json(s: &Sample, with_v: bool) -> Value {
-    let mut o = json!({"t": s.t, "s": s.s, "p": s.p.to_array()});
-    if with_v {
-        o["v"] = json!(s.v);
-        o["residual"] = json!(s.residual);
-    }
-    o
-}
-
-fn pose_json(p: &ArmPose) -> Value {
-    json!({
-        "shoulder": p.euler_deg[0],
-        "elbow": p.euler_deg[1],
-        "wrist": p.euler_deg[2],
-        "reached": p.reached,
-        "distance": p.distance,
-    })
-}
-
-fn output_json(out: &Sampling, arm: &ArmSequences) -> Value {
-    json!({
-        "version": 1,
-        "method": out.method.name(),
-        "length": out.length,
-        "velocity": out.velocity.iter().map(|s| sample_json(s, true)).collect::<Vec<_>>(),
-        "linear": out.linear.iter().map(|s| sample_json(s, false)).collect::<Vec<_>>(),
-        "singular_points": out.singular_points.iter().map(|p| json!({"p": p.p.to_array(), "s": p.s, "sigma": p.sigma})).collect::<Vec<_>>(),
-        "arm": {
-            "config": arm.config.to_json(),
-            "channels": velocurve_core::ik::EULER_CHANNELS,
-            "velocity": arm.velocity.iter().map(pose_json).collect::<Vec<_>>(),
-            "linear": arm.linear.iter().map(pose_json).collect::<Vec<_>>(),
-        },
-    })
-}
-
-fn output_csv(out: &Sampling) -> String {
-    let mut s = String::from("sequence,n,t,s,v,x,y,z,residual\n");
-    for (name, seq) in [("velocity", &out.velocity), ("linear", &out.linear)] {
-        for (n, smp) in seq.iter().enumerate() {
-            s += &format!(
-                "{name},{n},{},{},{},{},{},{},{}\n",
-                smp.t, smp.s, smp.v, smp.p.x, smp.p.y, smp.p.z, smp.residual
-            );
-        }
-    }
-    s
 }
 
 fn run(args: &[String]) -> Result<String, Failure> {
@@ -137,22 +88,16 @@ fn run(args: &[String]) -> Result<String, Failure> {
             if cmd == Some("validate") {
                 return Ok("ok\n".into());
             }
-            if sequence != "velocity" && sequence != "linear" {
-                return Err(Failure::Usage(format!(
-                    "--sequence: unknown sequence '{sequence}' (use velocity or linear)"
-                )));
-            }
-            let curve = scene.curve().map_err(|e| Failure::Input(e.to_string()))?;
-            let out = scene.sample_with(&curve, scene.method).map_err(|e| Failure::Input(e.to_string()))?;
-            let arm = scene.arm_poses(&curve, &out);
+            let sequence = Sequence::parse(&sequence).ok_or_else(|| {
+                Failure::Usage(format!("--sequence: unknown sequence '{sequence}' (use velocity or linear)"))
+            })?;
+            let solution = scene.solve().map_err(|e| Failure::Input(e.to_string()))?;
             if cmd == Some("bvh") {
-                let poses = if sequence == "linear" { &arm.linear } else { &arm.velocity };
-                return Ok(velocurve_core::bvh::write(&arm.config, poses, scene.fps));
-            }
-            if format == "csv" {
-                Ok(output_csv(&out))
+                Ok(solution.bvh(sequence))
+            } else if format == "csv" {
+                Ok(solution.to_csv())
             } else {
-                Ok(format!("{}\n", output_json(&out, &arm)))
+                Ok(format!("{}\n", solution.to_json()))
             }
         }
         Some(other) => Err(Failure::Usage(format!("unknown command '{other}' (try velocurve --help)"))),
@@ -169,7 +114,7 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Err(Failure::Usage(m)) | Err(Failure::Input(m)) | Err(Failure::Io(m)) => {
+        Err(Failure::Usage(m)) | Err(Failure::Input(m)) => {
             eprintln!("velocurve: {m}");
             ExitCode::from(2)
         }

@@ -168,3 +168,17 @@ fn bvh_end_site_follows_the_velocity_samples() {
     assert!(lin.status.success());
     assert_ne!(lin.stdout, text.as_bytes());
 }
+
+/// Output that cannot be written exits 1 (the scene was fine), as the help text says.
+#[cfg(target_os = "linux")]
+#[test]
+fn unwritable_output_exits_1() {
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").expect("/dev/full");
+    let out = Command::new(env!("CARGO_BIN_EXE_velocurve"))
+        .args(["sample", FIXTURE])
+        .stdout(full)
+        .stderr(Stdio::piped())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+}

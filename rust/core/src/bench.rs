@@ -21,28 +21,29 @@
 //! | `ik` | the arm solved for both sequences ([`solve_sequence`]) |
 //! | `full_64`, `full_96` | a full recompute after a parameter change, as the page's worker does it: parse and validate the scene, sample both sequences, the method-error readout, the arm for both, both surfaces meshed, the curve traced (`trace_scene`) |
 
-use crate::curve::{Curve, SINGULAR_SIGMA};
+use crate::curve::Curve;
 use crate::expr::{Expr, Jet2};
 use crate::ik::{solve_sequence, ArmConfig, Target};
 use crate::mesh::Mesher;
-use crate::sampler::{MarchState, Marcher};
+use crate::sampler::{linear_targets, march_to, taylor, velocity_targets, FrameTarget, MarchState, Marcher, Sample};
 use crate::scene::Scene;
-use crate::trace::trace_scene;
+use crate::solve::Which;
 use crate::Error;
 use glam::DVec3;
+use serde_json::json;
 
-/// The benchmark scene: the torus preset (R = 1, tube radius r) cut by a tilted plane; 240
-/// frames at the full sizes (60 fps for 4 s).
+/// The torus preset, the benchmark's scene.
+const TORUS: &str = include_str!("../../../tests/fixtures/presets/torus-plane.json");
+
+/// The benchmark scene: the torus preset (`tests/fixtures/presets/torus-plane.json`: R = 1,
+/// tube radius r, cut by a tilted plane) at `fps` for `duration` s, meshes at 64³.
 pub fn scene_json(fps: f64, duration: f64, r: f64) -> String {
-    format!(
-        r#"{{"version": 1,
- "surfaces": {{"g": "(sqrt(x^2 + y^2) - R)^2 + z^2 - r^2", "q": "z - 0.3*x - 0.1"}},
- "params": {{"R": 1, "r": {r}}},
- "start": [1, 0, 0.4],
- "speed": {{"interp": "kochanek-bartels", "knots": [[0, 0.8, 0, 0, 0], [2, 2.2, 0.3, 0, 0], [4, 0.8, 0, 0, 0]]}},
- "fps": {fps}, "duration": {duration}, "method": "exact",
- "bounds": [[-1.5, -1.5, -0.75], [1.5, 1.5, 0.75]], "resolution": 64}}"#
-    )
+    let mut v: serde_json::Value = serde_json::from_str(TORUS).expect("the torus preset is JSON");
+    v["fps"] = json!(fps);
+    v["duration"] = json!(duration);
+    v["params"]["r"] = json!(r);
+    v["resolution"] = json!(64);
+    v.to_string()
 }
 
 /// Problem sizes of one benchmark run.
@@ -91,9 +92,9 @@ pub struct Bench {
     regs2: Vec<Jet2>,
     mesher: Mesher,
     start: MarchState,
-    /// (t, s, v, v̇) per frame of the velocity and linear sequences.
-    vel_targets: Vec<(f64, f64, f64, f64)>,
-    lin_targets: Vec<f64>,
+    /// The targets of the velocity and linear sequences, as the sampler makes them.
+    vel_targets: Vec<FrameTarget>,
+    lin_targets: Vec<FrameTarget>,
     arm: ArmConfig,
     ik_targets: [Vec<Target>; 2],
 }
@@ -127,30 +128,15 @@ impl Bench {
 
         let m = Marcher::new(&curve, scene.max_step());
         let start = m.start(scene.start, scene.reverse)?;
-        let frames = scene.timing().frames();
-        let s0 = scene.speed.s(0.0);
-        let vel_targets: Vec<(f64, f64, f64, f64)> = (0..=frames)
-            .map(|i| {
-                let t = i as f64 / scene.fps;
-                let e = scene.speed.eval(t);
-                (t, e.s - s0, e.v, e.vdot)
-            })
-            .collect();
-        let length = scene.speed.s(scene.duration) - s0;
-        let lin_targets: Vec<f64> =
-            (0..=frames).map(|i| if frames == 0 { 0.0 } else { length * i as f64 / frames as f64 }).collect();
+        let vel_targets = velocity_targets(&scene.speed, scene.timing());
+        let length = scene.speed.s(scene.duration) - scene.speed.s(0.0);
+        let lin_targets = linear_targets(scene.timing(), length);
 
-        let sampling = scene.sample_with(&curve, scene.method)?;
-        let arms = scene.arm_poses(&curve, &sampling);
-        let targets = |seq: &[crate::Sample]| -> Vec<Target> {
-            seq.iter()
-                .map(|s| {
-                    let f = curve.frame(s.p);
-                    Target { p: s.p, k: s.k, c: if f.c.is_finite() { f.c } else { DVec3::ZERO } }
-                })
-                .collect()
+        let solution = scene.solve()?;
+        let targets = |seq: &[Sample]| -> Vec<Target> {
+            seq.iter().map(|s| Target { p: s.p, k: s.k, c: s.c_or_zero() }).collect()
         };
-        let ik_targets = [targets(&sampling.velocity), targets(&sampling.linear)];
+        let ik_targets = [targets(&solution.velocity), targets(&solution.linear)];
 
         Ok(Bench {
             sizes,
@@ -165,7 +151,7 @@ impl Bench {
             start,
             vel_targets,
             lin_targets,
-            arm: arms.config,
+            arm: solution.arm.config.clone(),
             ik_targets,
         })
     }
@@ -214,9 +200,9 @@ impl Bench {
             self.scene.max_step(),
             list(&mut self.start.p.to_array().into_iter()),
             list(&mut self.start.t.to_array().into_iter()),
-            list(&mut self.vel_targets.iter().map(|t| t.1)),
-            list(&mut self.vel_targets.iter().flat_map(|t| [t.2, t.3])),
-            list(&mut self.lin_targets.iter().copied()),
+            list(&mut self.vel_targets.iter().map(|t| t.s)),
+            list(&mut self.vel_targets.iter().flat_map(|t| [t.v, t.vdot])),
+            list(&mut self.lin_targets.iter().map(|t| t.s)),
             kernels.join(",")
         )
     }
@@ -257,62 +243,33 @@ impl Bench {
         sum
     }
 
-    /// March from the start through the arc lengths `targets`, calling `f` with each sample's
-    /// position and residual: what the sampler's exact method does per sample.
-    fn march(&self, targets: impl Iterator<Item = f64>, mut f: impl FnMut(DVec3, f64)) -> Result<(), Error> {
+    /// The sampler's exact march ([`march_to`]) from the start through `targets`.
+    fn march(&self, targets: &[FrameTarget], what: &str) -> Result<Vec<Sample>, Error> {
         let mut m = Marcher::new(&self.curve, self.scene.max_step());
-        let mut st = self.start;
-        let mut s_prev = 0.0;
-        for s in targets {
-            m.advance(&mut st, s - s_prev, s_prev)?;
-            s_prev = s;
-            f(st.p, self.curve.residual(st.p));
-        }
-        Ok(())
+        march_to(&mut m, self.start, targets, what)
+    }
+
+    fn checksum(samples: &[Sample]) -> f64 {
+        samples.iter().map(|s| sum3(s.p) + s.residual).sum()
     }
 
     fn sample_exact(&self) -> Result<f64, Error> {
-        let mut sum = 0.0;
-        self.march(self.vel_targets.iter().map(|t| t.1), |p, r| sum += sum3(p) + r)?;
-        Ok(sum)
+        Ok(Self::checksum(&self.march(&self.vel_targets, "velocity")?))
     }
 
     fn sample_linear(&self) -> Result<f64, Error> {
-        let mut sum = 0.0;
-        self.march(self.lin_targets.iter().copied(), |p, r| sum += sum3(p) + r)?;
-        Ok(sum)
+        Ok(Self::checksum(&self.march(&self.lin_targets, "linear")?))
     }
 
     /// Positions of the exact velocity samples, x, y, z per frame (a cross-check for the
     /// JavaScript baseline, which implements the same march).
     pub fn exact_positions(&self) -> Result<Vec<f64>, Error> {
-        let mut out = Vec::with_capacity(3 * self.vel_targets.len());
-        self.march(self.vel_targets.iter().map(|t| t.1), |p, _| out.extend_from_slice(&p.to_array()))?;
-        Ok(out)
+        Ok(self.march(&self.vel_targets, "velocity")?.iter().flat_map(|s| s.p.to_array()).collect())
     }
 
-    /// eq. (10) per frame, the loop of the sampler's `taylor` method: the frame (k, c) at pₙ,
-    /// the step, and the sample's residual.
+    /// eq. (10) per frame: the sampler's `taylor` method ([`taylor`]).
     fn sample_taylor(&self) -> Result<f64, Error> {
-        let dt = 1.0 / self.scene.fps;
-        let mut p = self.start.p;
-        let mut d = self.start.t;
-        let mut sum = 0.0;
-        for n in 0..self.vel_targets.len() {
-            if n > 0 {
-                let (_, _, vp, vdp) = self.vel_targets[n - 1];
-                let f = self.curve.frame(p);
-                if !(f.sigma > SINGULAR_SIGMA) {
-                    return Err(Error::new(format!("frame {n}: eq. (10) reached a singular point")));
-                }
-                let k = if f.k.dot(d) >= 0.0 { f.k } else { -f.k };
-                let vt = vp * dt;
-                p += vt * k + 0.5 * vt * vt * f.c + 0.5 * vdp * dt * dt * k;
-                d = k;
-            }
-            sum += sum3(p) + self.curve.residual(p);
-        }
-        Ok(sum)
+        Ok(Self::checksum(&taylor(&self.curve, self.start, &self.vel_targets, self.scene.fps, false)?))
     }
 
     fn mesh(&mut self, resolution: u32) -> Result<f64, Error> {
@@ -339,26 +296,20 @@ impl Bench {
         Ok((m.positions.len() / 3, m.indices.len() / 3))
     }
 
-    /// A full recompute after a parameter change, as the page's worker does it (`setScene`,
-    /// `meshSurface` twice, `traceCurve` of the wasm layer).
+    /// A full recompute after a parameter change, as the page's worker does it: `solve`
+    /// (validate, compile, sample, errors, arm, trace), then both meshes.
     fn full(&mut self, resolution: u32) -> Result<f64, Error> {
         self.flip ^= 1;
-        // setScene: validate, compile, sample both sequences, the error readout, the arm.
-        let scene = Scene::from_json_str(&self.variants[self.flip])?;
-        let curve = scene.curve()?;
-        let sampling = scene.sample_with(&curve, scene.method)?;
-        let errors = scene.method_errors(&curve, &sampling)?;
-        let arm = scene.arm_poses(&curve, &sampling);
-        // meshSurface(0), meshSurface(1).
-        let mut sum = errors.max_residual;
-        for s in [&curve.g, &curve.q] {
-            let m = self.mesher.mesh(s, scene.bounds, resolution)?;
+        let mut v: serde_json::Value = serde_json::from_str(&self.variants[self.flip]).expect("JSON");
+        v["resolution"] = json!(resolution);
+        let solution = Scene::from_value(&v)?.solve()?;
+        let mut sum = solution.errors.max_residual;
+        for which in [Which::G, Which::Q] {
+            let m = solution.mesh(&mut self.mesher, which)?;
             sum += (m.positions.len() + m.indices.len()) as f64;
         }
-        // traceCurve.
-        let all = trace_scene(&curve, &scene.bounds, scene.start)?;
-        sum += all.iter().map(|pl| pl.points.len()).sum::<usize>() as f64;
-        sum += arm.velocity.iter().chain(&arm.linear).map(|p| sum3(p.tip)).sum::<f64>();
+        sum += solution.components.iter().map(|pl| pl.points.len()).sum::<usize>() as f64;
+        sum += solution.arm.velocity.iter().chain(&solution.arm.linear).map(|p| sum3(p.tip)).sum::<f64>();
         Ok(sum)
     }
 }

@@ -14,10 +14,13 @@
 //! - the exact-timing method and the "linear" sequence: [`sampler`];
 //! - whole-curve tracing for display: [`trace`]; surface meshes: [`mesh`];
 //! - the arm (section 2.4): analytic two-bone IK [`ik`], BVH export [`bvh`];
-//! - scene files: [`scene`].
+//! - scene files: [`scene`]; the pipeline, one scene in, everything computed for it out:
+//!   [`solve`] (`Scene::solve` → [`Solution`]).
 //!
 //! Everything is `f64` on glam's `DVec3`; errors are [`Error`] values with one-line messages.
 
+/// Benchmark kernels, behind the `bench` feature (not in the page's or the CLI's build).
+#[cfg(feature = "bench")]
 pub mod bench;
 pub mod bvh;
 pub mod curve;
@@ -27,6 +30,7 @@ pub mod ik;
 pub mod mesh;
 pub mod sampler;
 pub mod scene;
+pub mod solve;
 pub mod speed;
 pub mod surface;
 pub mod trace;
@@ -39,5 +43,6 @@ pub use ik::{ArmConfig, ArmPose};
 pub use mesh::{Mesh, Mesher};
 pub use sampler::{Method, MethodErrors, Sample, Sampling, SingularPoint};
 pub use scene::Scene;
+pub use solve::{Sequence, Solution};
 pub use speed::{Interp, Knot, SpeedProfile};
 pub use surface::Surface;

@@ -35,7 +35,7 @@
 //! continuity (the branch whose tangent continues the incoming one) and reports the crossing,
 //! located by bisection, in [`Sampling::singular_points`].
 
-use crate::curve::{fmt_num, fmt_point, Curve, SINGULAR_SIGMA};
+use crate::curve::{fmt_num, fmt_point, Curve, Frame, SINGULAR_SIGMA};
 use crate::speed::SpeedProfile;
 use crate::Error;
 use glam::DVec3;
@@ -68,8 +68,10 @@ impl Method {
 }
 
 /// One sample: frame time `t`, target arc length `s` = s(t), speed `v`, its derivative `vdot`,
-/// the position `p`, the unit travel tangent `k` at `p` and its residual (see
-/// [`Curve::residual`]).
+/// the position `p`, the unit travel tangent `k` at `p`, its residual (see
+/// [`Curve::residual`]) and the curve's frame at `p` (∇g, ∇q, eq. (3)'s k, eq. (5)'s c, σ),
+/// evaluated once when the sample is made and kept, so that nothing downstream (the arm's
+/// hand, the overlays, the error readout) evaluates the Hessians at the sample again.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
     pub t: f64,
@@ -79,6 +81,28 @@ pub struct Sample {
     pub p: DVec3,
     pub k: DVec3,
     pub residual: f64,
+    /// The frame at `p` (`frame.k` is eq. (3)'s raw k; `k` above is the travel direction).
+    pub frame: Frame,
+}
+
+impl Sample {
+    /// Eq. (3)'s k oriented along the travel direction.
+    pub fn travel_k(&self) -> DVec3 {
+        if self.frame.k.dot(self.k) >= 0.0 {
+            self.frame.k
+        } else {
+            -self.frame.k
+        }
+    }
+
+    /// The curvature vector c (eq. 5), zero where it is not finite (at a singular point).
+    pub fn c_or_zero(&self) -> DVec3 {
+        if self.frame.c.is_finite() {
+            self.frame.c
+        } else {
+            DVec3::ZERO
+        }
+    }
 }
 
 /// A singular point passed by a sequence: where σ = |∇g×∇q|/(|∇g||∇q|) vanishes.
@@ -88,17 +112,6 @@ pub struct SingularPoint {
     /// Arc length from the start where the sequence crosses it (approximate to 1e-9).
     pub s: f64,
     pub sigma: f64,
-}
-
-/// Everything one scene produces.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Sampling {
-    pub method: Method,
-    /// s(duration): the signed arc length travelled.
-    pub length: f64,
-    pub velocity: Vec<Sample>,
-    pub linear: Vec<Sample>,
-    pub singular_points: Vec<SingularPoint>,
 }
 
 /// Frame timing of a sequence.
@@ -115,10 +128,13 @@ impl Timing {
     }
 }
 
-/// Travel state: a point on the curve and the orientation of travel relative to eq. (3)'s k.
+/// Travel state: a point on the curve, the curve's frame there, and the orientation of travel
+/// relative to eq. (3)'s k.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MarchState {
     pub p: DVec3,
+    /// The frame at `p` ([`Curve::frame`]): evaluated once per accepted substep.
+    pub frame: Frame,
     /// Unit travel tangent (±k).
     pub t: DVec3,
     /// +1 when travel follows ∇g×∇q, −1 when against it.
@@ -172,11 +188,13 @@ pub struct Marcher<'a> {
     pub max_step: f64,
     /// Singular points crossed so far.
     pub singular: Vec<SingularPoint>,
+    /// Substeps accepted so far (each evaluated the frame, i.e. the Hessians, once).
+    pub substeps: usize,
 }
 
 impl<'a> Marcher<'a> {
     pub fn new(curve: &'a Curve, max_step: f64) -> Marcher<'a> {
-        Marcher { curve, max_step, singular: Vec::new() }
+        Marcher { curve, max_step, singular: Vec::new(), substeps: 0 }
     }
 
     /// Start on the curve: project `p0`, check it is regular, orient along k (or against it).
@@ -196,7 +214,7 @@ impl<'a> Marcher<'a> {
             )));
         }
         let orient = if reverse { -1.0 } else { 1.0 };
-        Ok(MarchState { p: pr.p, t: orient * f.k, orient })
+        Ok(MarchState { p: pr.p, frame: f, t: orient * f.k, orient })
     }
 
     /// Advance `st` by the signed arc length `ds` (negative: backwards). `s_now` is the arc
@@ -218,7 +236,7 @@ impl<'a> Marcher<'a> {
                 st.t = dir * n;
                 return Ok(());
             }
-            let frame = self.curve.frame(st.p);
+            let frame = st.frame;
             let kappa = frame.c.length();
             let mut h = remaining.min(self.max_step).min(h_try * 2.0);
             if kappa > 0.0 {
@@ -254,6 +272,8 @@ impl<'a> Marcher<'a> {
             n = raw_sign_after * kb;
             st.orient = raw_sign_after * dir;
             st.p = pb;
+            st.frame = self.curve.frame(pb);
+            self.substeps += 1;
             remaining -= h;
             done += h;
             h_try = h;
@@ -316,10 +336,10 @@ impl<'a> Marcher<'a> {
         None
     }
 
-    /// Signed arc length from `pa` (travel tangent `n`) to a nearby curve point `pb`.
-    pub fn arc_between(&self, pa: DVec3, n: DVec3, pb: DVec3) -> f64 {
+    /// Signed arc length from `pa` (travel tangent `n`, curvature vector `c` there) to a
+    /// nearby curve point `pb`.
+    pub fn arc_between(&self, pa: DVec3, n: DVec3, c: DVec3, pb: DVec3) -> f64 {
         let sigma = n.dot(pb - pa);
-        let c = self.curve.frame(pa).c;
         self.arc(pa, n, c, sigma).map_or(sigma, |(s, _)| s)
     }
 
@@ -379,95 +399,97 @@ fn check_finite(n: usize, p: DVec3, what: &str) -> Result<(), Error> {
     }
 }
 
-/// Exact samples at the given target arc lengths `s[n]` (signed, `s[0]` = 0).
-fn march_to(
+/// What one frame of a sequence asks for: its time, the signed arc length from the start, and
+/// the speed v and its derivative v̇ at that time (eq. 6).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameTarget {
+    pub t: f64,
+    pub s: f64,
+    pub v: f64,
+    pub vdot: f64,
+}
+
+/// The velocity sequence's targets: tₙ = n/fps, s(tₙ) − s(0), v(tₙ), v̇(tₙ) for n = 0..=N.
+pub fn velocity_targets(speed: &SpeedProfile, timing: Timing) -> Vec<FrameTarget> {
+    let s0 = speed.s(0.0);
+    (0..=timing.frames())
+        .map(|n| {
+            let t = n as f64 / timing.fps;
+            let e = speed.eval(t);
+            FrameTarget { t, s: e.s - s0, v: e.v, vdot: e.vdot }
+        })
+        .collect()
+}
+
+/// The linear ("equal arc-length", Figs. 4 and 7) sequence's targets: sₙ = L·n/N over the
+/// signed length L = s(duration) − s(0), at the constant speed L/duration.
+pub fn linear_targets(timing: Timing, length: f64) -> Vec<FrameTarget> {
+    let n_frames = timing.frames();
+    let v = if timing.duration > 0.0 { length / timing.duration } else { 0.0 };
+    (0..=n_frames)
+        .map(|n| {
+            let t = n as f64 / timing.fps;
+            let s = if n_frames == 0 { 0.0 } else { length * n as f64 / n_frames as f64 };
+            FrameTarget { t, s, v, vdot: 0.0 }
+        })
+        .collect()
+}
+
+/// Exact samples at the targets' arc lengths (signed, the first 0), marching from `st0`.
+/// Evaluates the frame (Hessians) once per accepted substep and keeps the one at each sample.
+pub fn march_to(
     m: &mut Marcher,
     st0: MarchState,
-    targets: &[(f64, f64, f64, f64)],
+    targets: &[FrameTarget],
     what: &str,
 ) -> Result<Vec<Sample>, Error> {
     let mut st = st0;
     let mut out = Vec::with_capacity(targets.len());
     let mut s_prev = 0.0;
-    for (n, &(t, s, v, vdot)) in targets.iter().enumerate() {
-        m.advance(&mut st, s - s_prev, s_prev).map_err(|e| Error::new(format!("frame {n}: {e}")))?;
-        s_prev = s;
+    for (n, tg) in targets.iter().enumerate() {
+        m.advance(&mut st, tg.s - s_prev, s_prev).map_err(|e| e.context(format!("frame {n}")))?;
+        s_prev = tg.s;
         check_finite(n, st.p, what)?;
-        out.push(Sample { t, s, v, vdot, p: st.p, k: st.t, residual: m.curve.residual(st.p) });
+        out.push(Sample {
+            t: tg.t,
+            s: tg.s,
+            v: tg.v,
+            vdot: tg.vdot,
+            p: st.p,
+            k: st.t,
+            residual: m.curve.residual(st.p),
+            frame: st.frame,
+        });
     }
     Ok(out)
 }
 
-/// Sample the velocity sequence with `spec.method` and the linear sequence (exact, equal
-/// arc-length spacing from 0 to s(duration)).
-pub fn sample(spec: &SampleSpec) -> Result<Sampling, Error> {
-    let mut m = Marcher::new(spec.curve, spec.max_step);
-    let st0 = m.start(spec.start, spec.reverse)?;
-    let n_frames = spec.timing.frames();
-    let fps = spec.timing.fps;
-    let times: Vec<f64> = (0..=n_frames).map(|n| n as f64 / fps).collect();
-    let s0 = spec.speed.s(0.0);
-    let length = spec.speed.s(spec.timing.duration) - s0;
-
-    // Guard against absurd speeds: bound the total distance the two sequences travel.
-    let limit = MAX_TRAVEL_STEPS * spec.max_step;
-    let travel =
-        |f: &dyn Fn(f64) -> f64| -> f64 { times.windows(2).map(|w| (f(w[1]) - f(w[0])).abs()).sum::<f64>() };
-    let total = travel(&|t| spec.speed.s(t));
-    if !(total <= limit) || !(length.abs() <= limit) {
-        return Err(Error::new(format!(
-            "speed: the samples would travel an arc length of {}, more than the limit of {} \
-             ({} times the longest substep); lower the speed or the duration",
-            fmt_num(total.max(length.abs())),
-            fmt_num(limit),
-            MAX_TRAVEL_STEPS
-        )));
-    }
-    let vel_targets: Vec<(f64, f64, f64, f64)> = times
-        .iter()
-        .map(|&t| {
-            let e = spec.speed.eval(t);
-            (t, e.s - s0, e.v, e.vdot)
-        })
-        .collect();
-    let velocity = match spec.method {
-        Method::Exact => march_to(&mut m, st0, &vel_targets, "velocity")?,
-        Method::Taylor | Method::TaylorProjected => {
-            taylor(spec.curve, st0, &vel_targets, fps, spec.method == Method::TaylorProjected)?
-        }
-    };
-    let lin_targets: Vec<(f64, f64, f64, f64)> = times
-        .iter()
-        .enumerate()
-        .map(|(n, &t)| {
-            let s = if n_frames == 0 { 0.0 } else { length * n as f64 / n_frames as f64 };
-            let v = if spec.timing.duration > 0.0 { length / spec.timing.duration } else { 0.0 };
-            (t, s, v, 0.0)
-        })
-        .collect();
-    let linear = march_to(&mut m, st0, &lin_targets, "linear")?;
-    let mut singular_points = m.singular;
-    singular_points.sort_by(|a, b| a.s.abs().total_cmp(&b.s.abs()));
-    singular_points.dedup_by(|a, b| (a.p - b.p).length() < 1e-6);
-    Ok(Sampling { method: spec.method, length, velocity, linear, singular_points })
+/// The three terms of the paper's eq. (10) for one frame period `dt` from a point whose frame
+/// is `f`, with `k` the travel tangent there (eq. 3, oriented) and v, v̇ at the frame's time:
+/// `[vT·k, ½(vT)²·c, ½v̇T²·k]`; their sum is Δp = pₙ₊₁ − pₙ.
+pub fn taylor_terms(f: &Frame, k: DVec3, v: f64, vdot: f64, dt: f64) -> [DVec3; 3] {
+    let vt = v * dt;
+    [vt * k, 0.5 * vt * vt * f.c, 0.5 * vdot * dt * dt * k]
 }
 
-/// The paper's eq. (10), optionally followed by projection onto the curve.
-fn taylor(
+/// The paper's eq. (10), optionally followed by projection onto the curve, from `st0` through
+/// the velocity targets. One frame evaluation per sample: the frame at pₙ makes the step to
+/// pₙ₊₁ and is kept in sample n.
+pub fn taylor(
     curve: &Curve,
     st0: MarchState,
-    targets: &[(f64, f64, f64, f64)],
+    targets: &[FrameTarget],
     fps: f64,
     project: bool,
 ) -> Result<Vec<Sample>, Error> {
     let dt = 1.0 / fps;
     let mut p = st0.p;
     let mut d = st0.t;
-    let mut out = Vec::with_capacity(targets.len());
-    for (n, &(t, s, v, vdot)) in targets.iter().enumerate() {
+    let mut f = st0.frame;
+    let mut out: Vec<Sample> = Vec::with_capacity(targets.len());
+    for (n, tg) in targets.iter().enumerate() {
         if n > 0 {
-            let (_, _, vp, vdp) = targets[n - 1];
-            let f = curve.frame(p);
+            let prev = &targets[n - 1];
             if !(f.sigma > SINGULAR_SIGMA) {
                 return Err(Error::new(format!(
                     "frame {n}: eq. (10) reached a singular point at {} (σ = {}); the paper's method \
@@ -479,17 +501,90 @@ fn taylor(
             // Keep the direction of travel continuous (eq. 3 fixes k only up to the order g, q).
             let k = if f.k.dot(d) >= 0.0 { f.k } else { -f.k };
             // eq. (10): Δp = vT k + ½(vT)² c + ½ v̇ T² k, with v, v̇ at t_{n−1}.
-            let vt = vp * dt;
-            p += vt * k + 0.5 * vt * vt * f.c + 0.5 * vdp * dt * dt * k;
+            let vt = prev.v * dt;
+            p += vt * k + 0.5 * vt * vt * f.c + 0.5 * prev.vdot * dt * dt * k;
             if project {
-                p = curve.project(p).map_err(|e| Error::new(format!("frame {n}: {e}")))?.p;
+                p = curve.project(p).map_err(|e| e.context(format!("frame {n}")))?.p;
             }
             d = k;
             check_finite(n, p, "velocity")?;
+            f = curve.frame(p);
         }
-        out.push(Sample { t, s, v, vdot, p, k: d, residual: curve.residual(p) });
+        out.push(Sample {
+            t: tg.t,
+            s: tg.s,
+            v: tg.v,
+            vdot: tg.vdot,
+            p,
+            k: d,
+            residual: curve.residual(p),
+            frame: f,
+        });
     }
     Ok(out)
+}
+
+/// Everything one sampling run produces.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sampling {
+    pub method: Method,
+    /// s(duration): the signed arc length travelled.
+    pub length: f64,
+    pub velocity: Vec<Sample>,
+    pub linear: Vec<Sample>,
+    /// The exact velocity sequence when `method` is not exact and it was asked for
+    /// ([`sample`]'s `with_exact`): the reference of the error readout.
+    pub exact: Option<Vec<Sample>>,
+    pub singular_points: Vec<SingularPoint>,
+    /// Accepted substeps of every march (each evaluated the frame once).
+    pub substeps: usize,
+}
+
+/// Sample the velocity sequence with `spec.method` and the linear sequence (exact, equal
+/// arc-length spacing from 0 to s(duration)); with `with_exact` and a method other than exact,
+/// also the exact velocity sequence (the reference for [`compare`]). Each sequence is sampled
+/// once.
+pub fn sample(spec: &SampleSpec, with_exact: bool) -> Result<Sampling, Error> {
+    let mut m = Marcher::new(spec.curve, spec.max_step);
+    let st0 = m.start(spec.start, spec.reverse)?;
+    let vel_targets = velocity_targets(spec.speed, spec.timing);
+    let length = spec.speed.s(spec.timing.duration) - spec.speed.s(0.0);
+
+    // Guard against absurd speeds: bound the total distance the two sequences travel.
+    let limit = MAX_TRAVEL_STEPS * spec.max_step;
+    let total: f64 = vel_targets.windows(2).map(|w| (w[1].s - w[0].s).abs()).sum();
+    if !(total <= limit) || !(length.abs() <= limit) {
+        return Err(Error::at(
+            "speed",
+            format!(
+                "the samples would travel an arc length of {}, more than the limit of {} \
+                 ({} times the longest substep); lower the speed or the duration",
+                fmt_num(total.max(length.abs())),
+                fmt_num(limit),
+                MAX_TRAVEL_STEPS
+            ),
+        ));
+    }
+    let velocity = match spec.method {
+        Method::Exact => march_to(&mut m, st0, &vel_targets, "velocity")?,
+        Method::Taylor | Method::TaylorProjected => {
+            taylor(spec.curve, st0, &vel_targets, spec.timing.fps, spec.method == Method::TaylorProjected)?
+        }
+    };
+    let linear = march_to(&mut m, st0, &linear_targets(spec.timing, length), "linear")?;
+    let mut singular_points = std::mem::take(&mut m.singular);
+    singular_points.sort_by(|a, b| a.s.abs().total_cmp(&b.s.abs()));
+    singular_points.dedup_by(|a, b| (a.p - b.p).length() < 1e-6);
+    let exact = if with_exact && spec.method != Method::Exact {
+        // The reference's own crossings are not the method's: keep them out of the list.
+        let mut mx = Marcher::new(spec.curve, spec.max_step);
+        let seq = march_to(&mut mx, st0, &vel_targets, "velocity")?;
+        m.substeps += mx.substeps;
+        Some(seq)
+    } else {
+        None
+    };
+    Ok(Sampling { method: spec.method, length, velocity, linear, exact, singular_points, substeps: m.substeps })
 }
 
 /// How far a method's velocity samples are from the exact ones (the page's error readout).
@@ -504,7 +599,8 @@ pub struct MethodErrors {
     pub max_timing_error: f64,
 }
 
-/// Compare `method` samples with `exact` samples of the same scene, frame by frame.
+/// Compare `method` samples with `exact` samples of the same scene, frame by frame (using the
+/// frames kept in the exact samples; no Hessian is evaluated).
 pub fn compare(curve: &Curve, method: &[Sample], exact: &[Sample], max_step: f64) -> MethodErrors {
     let m = Marcher::new(curve, max_step);
     let mut e = MethodErrors::default();
@@ -512,10 +608,24 @@ pub fn compare(curve: &Curve, method: &[Sample], exact: &[Sample], max_step: f64
         e.max_residual = e.max_residual.max(a.residual);
         e.max_position_error = e.max_position_error.max((a.p - b.p).length());
         let on = curve.project(a.p).map(|pr| pr.p).unwrap_or(a.p);
-        let ds = m.arc_between(b.p, b.k, on).abs();
+        let ds = m.arc_between(b.p, b.k, b.frame.c, on).abs();
         e.max_timing_error = e.max_timing_error.max(ds);
     }
     e
+}
+
+/// The readout of `sampling`'s method against the exact one: for `exact` itself only the max
+/// residual; otherwise [`compare`] with the exact sequence sampled alongside (`with_exact`).
+pub fn method_errors(curve: &Curve, sampling: &Sampling, max_step: f64) -> MethodErrors {
+    match &sampling.exact {
+        Some(exact) if sampling.method != Method::Exact => {
+            compare(curve, &sampling.velocity, exact, max_step)
+        }
+        _ => {
+            let max_residual = sampling.velocity.iter().map(|s| s.residual).fold(0.0, f64::max);
+            MethodErrors { max_residual, ..MethodErrors::default() }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -533,7 +643,7 @@ mod tests {
     }
 
     fn run(c: &Curve, start: DVec3, sp: &SpeedProfile, fps: f64, d: f64, m: Method) -> Sampling {
-        sample(&SampleSpec {
+        let spec = SampleSpec {
             curve: c,
             start,
             reverse: false,
@@ -541,8 +651,8 @@ mod tests {
             timing: Timing { fps, duration: d },
             method: m,
             max_step: 0.5,
-        })
-        .unwrap()
+        };
+        sample(&spec, false).unwrap()
     }
 
     /// Sphere ∩ plane: the circle of radius 0.8; k at (0.8, 0, 0.6) is (0, −1, 0), so the point
@@ -670,9 +780,9 @@ mod tests {
             method: Method::Exact,
             max_step: 0.5,
         };
-        let rev = sample(&spec).unwrap();
+        let rev = sample(&spec, false).unwrap();
         spec.reverse = false;
-        let fwd = sample(&spec).unwrap();
+        let fwd = sample(&spec, false).unwrap();
         let (a, b) = (rev.velocity.last().unwrap().p, fwd.velocity.last().unwrap().p);
         assert!((a.y + b.y).abs() < 1e-12 && (a.x - b.x).abs() < 1e-12);
     }
@@ -690,7 +800,7 @@ mod tests {
             method: Method::Exact,
             max_step: 0.5,
         };
-        sample(&spec).unwrap_err().to_string()
+        sample(&spec, false).unwrap_err().to_string()
     }
 
     #[test]

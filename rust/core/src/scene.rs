@@ -431,7 +431,7 @@ impl Scene {
             timing: self.timing(),
             method,
             max_step: self.max_step(),
-        })
+        }, false)
     }
 }
 

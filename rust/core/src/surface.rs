@@ -3,7 +3,34 @@
 
 use crate::expr::{Expr, ExprError, Jet1, Jet2};
 use glam::{DMat3, DVec3};
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
+
+/// How much work this thread's surfaces have done: compilations of text ([`Surface::parse`]) and
+/// Hessian evaluations ([`Surface::jet`]). Read by the pipeline's statistics
+/// ([`crate::solve::SolveStats`]) and by the tests that count them; counting is a thread-local
+/// add, negligible beside an evaluation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct EvalCounts {
+    pub compiles: u64,
+    pub hessians: u64,
+}
+
+thread_local! {
+    static COUNTS: Cell<EvalCounts> = const { Cell::new(EvalCounts { compiles: 0, hessians: 0 }) };
+}
+
+/// The counts of this thread so far (take differences around the work to measure).
+pub fn eval_counts() -> EvalCounts {
+    COUNTS.with(Cell::get)
+}
+
+fn count(f: impl FnOnce(&mut EvalCounts)) {
+    COUNTS.with(|c| {
+        let mut v = c.get();
+        f(&mut v);
+        c.set(v);
+    });
+}
 
 /// Value, gradient and Hessian of a surface function at a point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,6 +72,7 @@ impl Surface {
 
     /// Parse `text` with the given parameters.
     pub fn parse(text: &str, params: &[(&str, f64)]) -> Result<Surface, ExprError> {
+        count(|c| c.compiles += 1);
         Ok(Surface::new(Expr::parse(text, params)?))
     }
 
@@ -74,6 +102,7 @@ impl Surface {
     /// f(p), ∇f(p) and the Hessian of f at p.
     #[inline]
     pub fn jet(&self, p: DVec3) -> Jet {
+        count(|c| c.hessians += 1);
         let j = self.expr.eval_jet2(p.to_array(), &mut self.r2.borrow_mut());
         let h = j.hessian();
         Jet {

@@ -24,7 +24,7 @@ fn curve_ending_at_the_edge_of_sqrt_domain_fails_fast() {
   "resolution": 64
 }"#;
     let scene = Scene::from_json_str(text).unwrap();
-    let err = scene.sample().unwrap_err().to_string();
+    let err = scene.solve().unwrap_err().to_string();
     assert!(err.contains("cannot advance along the curve"), "{err}");
     assert!(err.starts_with("frame "), "{err}");
 }

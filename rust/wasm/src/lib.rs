@@ -1,30 +1,148 @@
-//! wasm-bindgen layer over `velocurve-core`: one handle, [`Velocurve`], that owns a scene and
-//! everything computed from it, and hands results to JavaScript as flat typed arrays
-//! (copies; the handle keeps nothing borrowed). Errors become `JsError` with the core's
-//! one-line message. Call `free()` when the handle is no longer needed.
+//! wasm-bindgen layer over `velocurve-core`: one call per scene.
+//!
+//! ```js
+//! const core = new Velocurve();
+//! const b = core.solve(sceneJson);      // Bundle; throws an Error with .field on bad input
+//! b.positions(Sequence.Velocity);       // Float64Array, x y z per frame
+//! b.frames(Sequence.Linear);            // Float64Array, FrameField.Stride numbers per frame
+//! if (b.meshKey !== drawnKey) core.meshes();   // Meshes, only when g, q, params, box or
+//!                                               // resolution changed
+//! ```
+//! [`Velocurve::solve`] runs `Scene::solve` (reusing the previous trace when it can) and returns
+//! a [`Bundle`] whose getters copy out every buffer the page draws. The layout of each flat
+//! buffer is defined once, here, as a `#[wasm_bindgen]` enum of offsets ([`FrameField`],
+//! [`ArmField`], [`SpeedField`], [`SingularField`]) that JavaScript imports by name, after
+//! rapier's `DebugRenderBuffers`. No JSON text crosses the boundary but the scene going in:
+//! the normalised scene and the arm configuration come out as plain JS objects ([`to_js`]),
+//! errors as `Error` objects whose `field` property names the scene field (when there is one).
+//! Call `free()` on handles that are no longer needed.
 
 #[cfg(feature = "bench")]
 mod bench;
-use js_sys::{Float32Array, Float64Array, Uint32Array};
-use velocurve_core::curve::Curve;
-use velocurve_core::sampler::{Method, MethodErrors, Sample, Sampling};
-use velocurve_core::scene::ArmSequences;
-use velocurve_core::trace::{trace_scene, Polyline};
-use velocurve_core::{Mesh, Mesher, Scene};
+mod convert;
+
+use convert::{js_error, to_js};
+use js_sys::{Float32Array, Float64Array, Uint32Array, Uint8Array};
+use std::rc::Rc;
+use velocurve_core::sampler::Sample;
+use velocurve_core::sampler::{taylor_terms, Method as CoreMethod};
+use velocurve_core::solve::Which;
+use velocurve_core::{Mesh, Mesher, Scene, Sequence as CoreSequence, Solution};
 use wasm_bindgen::prelude::*;
 
-/// A scene and its samples, meshes and traced curve.
+/// Which sample sequence.
+#[wasm_bindgen]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sequence {
+    /// The velocity sequence (the scene's method).
+    Velocity = 0,
+    /// The linear (equal arc-length) sequence.
+    Linear = 1,
+}
+
+impl From<Sequence> for CoreSequence {
+    fn from(s: Sequence) -> Self {
+        match s {
+            Sequence::Velocity => CoreSequence::Velocity,
+            Sequence::Linear => CoreSequence::Linear,
+        }
+    }
+}
+
+/// How the velocity samples were made (the scene's `method`).
+#[wasm_bindgen]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    Exact = 0,
+    Taylor = 1,
+    TaylorProjected = 2,
+}
+
+impl From<CoreMethod> for Method {
+    fn from(m: CoreMethod) -> Self {
+        match m {
+            CoreMethod::Exact => Method::Exact,
+            CoreMethod::Taylor => Method::Taylor,
+            CoreMethod::TaylorProjected => Method::TaylorProjected,
+        }
+    }
+}
+
+/// Which surface of eq. (1).
+#[wasm_bindgen]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SurfaceId {
+    G = 0,
+    Q = 1,
+}
+
+/// Offsets into [`Bundle::frames`], per frame: the point, the gradients, the travel tangent k
+/// (eq. 3), the curvature vector c (eq. 5), the three terms of eq. (10) (vT·k, ½(vT)²·c,
+/// ½v̇T²·k) as xyz triples, then σ, v, v̇, T, t, s and the residual. `Stride` numbers a frame.
+#[wasm_bindgen]
+#[derive(Clone, Copy, Debug)]
+pub enum FrameField {
+    P = 0,
+    GradG = 3,
+    GradQ = 6,
+    K = 9,
+    C = 12,
+    TermV = 15,
+    TermC = 18,
+    TermA = 21,
+    Sigma = 24,
+    V = 25,
+    Vdot = 26,
+    Period = 27,
+    Time = 28,
+    S = 29,
+    Residual = 30,
+    Stride = 31,
+}
+
+/// Offsets into [`Bundle::arm`], per frame: shoulder, elbow, wrist and hand tip (xyz), then
+/// reached (1 or 0) and the distance from the tip to the target.
+#[wasm_bindgen]
+#[derive(Clone, Copy, Debug)]
+pub enum ArmField {
+    Shoulder = 0,
+    Elbow = 3,
+    Wrist = 6,
+    Tip = 9,
+    Reached = 12,
+    Distance = 13,
+    Stride = 14,
+}
+
+/// Offsets into [`Bundle::speed_curve`], per point: t, v, v̇ and s(t) − s(0) (eq. 6).
+#[wasm_bindgen]
+#[derive(Clone, Copy, Debug)]
+pub enum SpeedField {
+    T = 0,
+    V = 1,
+    Vdot = 2,
+    S = 3,
+    Stride = 4,
+}
+
+/// Offsets into [`Bundle::singular_points`], per point: xyz, the arc length where it is
+/// crossed, and σ there.
+#[wasm_bindgen]
+#[derive(Clone, Copy, Debug)]
+pub enum SingularField {
+    P = 0,
+    S = 3,
+    Sigma = 4,
+    Stride = 5,
+}
+
+/// The handle: the last solution (so that a speed edit reuses its trace) and the last meshes
+/// with their key.
 #[wasm_bindgen]
 pub struct Velocurve {
-    scene: Option<Scene>,
-    curve: Option<Curve>,
-    sampling: Option<Sampling>,
-    errors: MethodErrors,
-    arm: Option<ArmSequences>,
+    last: Option<Rc<Solution>>,
     mesher: Mesher,
-    mesh: Mesh,
-    polylines: Vec<Polyline>,
-    active: usize,
+    meshes: Option<(u64, Rc<[Mesh; 2]>)>,
 }
 
 impl Default for Velocurve {
@@ -33,27 +151,8 @@ impl Default for Velocurve {
     }
 }
 
-fn flat(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> Float64Array {
-    let v: Vec<f64> = samples.iter().map(f).collect();
-    Float64Array::from(&v[..])
-}
-
-/// One per-frame value of `samples` by name.
-fn column(samples: &[Sample], name: &str) -> Result<Float64Array, JsError> {
-    let f: fn(&Sample) -> f64 = match name {
-        "t" => |s| s.t,
-        "s" => |s| s.s,
-        "v" => |s| s.v,
-        "vdot" => |s| s.vdot,
-        "residual" => |s| s.residual,
-        _ => return Err(JsError::new(&format!("unknown column '{name}'"))),
-    };
-    Ok(flat(samples, f))
-}
-
-fn positions(samples: &[Sample]) -> Float64Array {
-    let v: Vec<f64> = samples.iter().flat_map(|s| s.p.to_array()).collect();
-    Float64Array::from(&v[..])
+fn hex(key: u64) -> String {
+    format!("{key:016x}")
 }
 
 #[wasm_bindgen]
@@ -63,211 +162,145 @@ impl Velocurve {
         // A panic is a bug: in debug builds, report it on the console with its message.
         #[cfg(debug_assertions)]
         console_error_panic_hook::set_once();
-        Velocurve {
-            scene: None,
-            curve: None,
-            sampling: None,
-            errors: MethodErrors::default(),
-            arm: None,
-            mesher: Mesher::default(),
-            mesh: Mesh::default(),
-            polylines: Vec::new(),
-            active: 0,
+        Velocurve { last: None, mesher: Mesher::default(), meshes: None }
+    }
+
+    /// Validate and solve a scene (JSON text): samples, errors, arm, trace. On error the
+    /// previous solution stays and the thrown `Error` has the message and, when the problem is
+    /// one field, `field` (e.g. `"fps"`, `"speed.knots[2]"`).
+    pub fn solve(&mut self, json: &str) -> Result<Bundle, JsValue> {
+        let scene = Scene::from_json_str(json).map_err(|e| js_error(&e))?;
+        let sol = Rc::new(scene.solve_reusing(self.last.as_deref()).map_err(|e| js_error(&e))?);
+        self.last = Some(sol.clone());
+        Ok(Bundle { sol })
+    }
+
+    /// Both surfaces of the last solution, meshed over its box at its resolution; cached by
+    /// `Scene::mesh_key`, so calling it again for an unchanged key costs nothing.
+    pub fn meshes(&mut self) -> Result<Meshes, JsError> {
+        let sol = self.last.as_ref().ok_or_else(|| JsError::new("no scene solved"))?;
+        let key = sol.scene.mesh_key();
+        if let Some((k, m)) = &self.meshes {
+            if *k == key {
+                return Ok(Meshes { key, meshes: m.clone() });
+            }
         }
+        let g = sol.mesh(&mut self.mesher, Which::G).map_err(|e| JsError::new(&e.to_string()))?;
+        let q = sol.mesh(&mut self.mesher, Which::Q).map_err(|e| JsError::new(&e.to_string()))?;
+        let meshes = Rc::new([g, q]);
+        self.meshes = Some((key, meshes.clone()));
+        Ok(Meshes { key, meshes })
+    }
+}
+
+/// Everything computed for one scene ([`Solution`]), read through typed-array getters.
+#[wasm_bindgen]
+pub struct Bundle {
+    sol: Rc<Solution>,
+}
+
+fn positions(samples: &[Sample]) -> Float64Array {
+    let v: Vec<f64> = samples.iter().flat_map(|s| s.p.to_array()).collect();
+    Float64Array::from(&v[..])
+}
+
+/// The [`FrameField`] record of one sample at frame period `period`.
+fn frame_record(smp: &Sample, period: f64, out: &mut Vec<f64>) {
+    let f = &smp.frame;
+    let k = smp.travel_k();
+    let terms = taylor_terms(f, k, smp.v, smp.vdot, period);
+    for v in [smp.p, f.grad_g, f.grad_q, k, f.c, terms[0], terms[1], terms[2]] {
+        out.extend_from_slice(&v.to_array());
+    }
+    out.extend_from_slice(&[f.sigma, smp.v, smp.vdot, period, smp.t, smp.s, smp.residual]);
+}
+
+#[wasm_bindgen]
+impl Bundle {
+    /// Samples per sequence (N + 1).
+    #[wasm_bindgen(getter)]
+    pub fn count(&self) -> usize {
+        self.sol.velocity.len()
     }
 
-    /// Validate and load a scene (JSON text), then sample both sequences. On error the
-    /// previous scene stays loaded and the error's message names the field.
-    #[wasm_bindgen(js_name = setScene)]
-    pub fn set_scene(&mut self, json: &str) -> Result<(), JsError> {
-        let scene = Scene::from_json_str(json).map_err(|e| JsError::new(&e.to_string()))?;
-        let curve = scene.curve().map_err(|e| JsError::new(&e.to_string()))?;
-        let sampling = scene.sample_with(&curve, scene.method).map_err(|e| JsError::new(&e.to_string()))?;
-        self.errors = scene.method_errors(&curve, &sampling).map_err(|e| JsError::new(&e.to_string()))?;
-        self.arm = Some(scene.arm_poses(&curve, &sampling));
-        self.scene = Some(scene);
-        self.curve = Some(curve);
-        self.sampling = Some(sampling);
-        self.polylines.clear();
-        Ok(())
-    }
-
-    /// The loaded scene in normalised JSON (every key present).
-    #[wasm_bindgen(js_name = sceneJson)]
-    pub fn scene_json(&self) -> String {
-        self.scene.as_ref().map(|s| s.to_json().to_string()).unwrap_or_default()
-    }
-
-    fn sampling(&self) -> Result<&Sampling, JsError> {
-        self.sampling.as_ref().ok_or_else(|| JsError::new("no scene loaded"))
-    }
-
-    /// Number of samples per sequence (N + 1).
-    #[wasm_bindgen(js_name = sampleCount)]
-    pub fn sample_count(&self) -> usize {
-        self.sampling.as_ref().map_or(0, |s| s.velocity.len())
-    }
-
-    /// s(duration), the signed arc length travelled.
+    /// s(duration) − s(0), the signed arc length travelled.
+    #[wasm_bindgen(getter)]
     pub fn length(&self) -> f64 {
-        self.sampling.as_ref().map_or(0.0, |s| s.length)
+        self.sol.length
     }
 
-    /// Velocity samples: x, y, z per frame.
-    #[wasm_bindgen(js_name = velocityPositions)]
-    pub fn velocity_positions(&self) -> Result<Float64Array, JsError> {
-        Ok(positions(&self.sampling()?.velocity))
+    #[wasm_bindgen(getter)]
+    pub fn method(&self) -> Method {
+        self.sol.method.into()
     }
 
-    /// Linear (equal arc-length) samples: x, y, z per frame.
-    #[wasm_bindgen(js_name = linearPositions)]
-    pub fn linear_positions(&self) -> Result<Float64Array, JsError> {
-        Ok(positions(&self.sampling()?.linear))
+    #[wasm_bindgen(getter)]
+    pub fn fps(&self) -> f64 {
+        self.sol.scene.fps
     }
 
-    /// Per-frame values of the velocity sequence: `t`, `s`, `v`, `vdot` or `residual`.
-    #[wasm_bindgen(js_name = velocityColumn)]
-    pub fn velocity_column(&self, name: &str) -> Result<Float64Array, JsError> {
-        column(&self.sampling()?.velocity, name)
+    #[wasm_bindgen(getter)]
+    pub fn duration(&self) -> f64 {
+        self.sol.scene.duration
     }
 
-    /// Per-frame values of the linear sequence: `t`, `s`, `v`, `vdot` (0) or `residual`.
-    #[wasm_bindgen(js_name = linearColumn)]
-    pub fn linear_column(&self, name: &str) -> Result<Float64Array, JsError> {
-        column(&self.sampling()?.linear, name)
+    /// What the meshes depend on (compare with the drawn meshes' key).
+    #[wasm_bindgen(getter, js_name = meshKey)]
+    pub fn mesh_key(&self) -> String {
+        hex(self.sol.scene.mesh_key())
     }
 
-    /// The chosen method's errors against the exact method:
-    /// `[max residual, max position error, max timing error]` (zeros for `exact` itself, but
-    /// its residual).
-    pub fn errors(&self) -> Float64Array {
-        let e = &self.errors;
-        Float64Array::from(&[e.max_residual, e.max_position_error, e.max_timing_error][..])
+    /// What the traced components depend on.
+    #[wasm_bindgen(getter, js_name = traceKey)]
+    pub fn trace_key(&self) -> String {
+        hex(self.sol.scene.trace_key())
     }
 
-    /// Singular points crossed, as x, y, z triples.
-    #[wasm_bindgen(js_name = singularPoints)]
-    pub fn singular_points(&self) -> Float64Array {
-        let v: Vec<f64> = self
-            .sampling
-            .as_ref()
-            .map_or(Vec::new(), |s| s.singular_points.iter().flat_map(|p| p.p.to_array()).collect());
-        Float64Array::from(&v[..])
+    /// The scene as solved, normalised (every key present), as a plain object.
+    pub fn scene(&self) -> JsValue {
+        to_js(&self.sol.scene.to_json())
     }
 
-    /// The frame at sample `n` of `sequence` ("velocity" or "linear"), for the overlays:
-    /// `[p, ∇g, ∇q, k, c, vT·k, ½(vT)²·c, ½v̇T²·k]` as 8 xyz triples (k is the travel tangent),
-    /// then `σ, v, v̇, T, t, s, residual`. The three vector terms are those of eq. (10).
-    #[wasm_bindgen(js_name = frameData)]
-    pub fn frame_data(&self, sequence: &str, n: usize) -> Result<Float64Array, JsError> {
-        let v = self.frame_vec(sequence, n).map_err(|e| JsError::new(&e))?;
-        Ok(Float64Array::from(&v[..]))
+    /// The arm in use (the scene's, or the automatic placement), as a plain object in the
+    /// scene file's `arm` form.
+    #[wasm_bindgen(js_name = armConfig)]
+    pub fn arm_config(&self) -> JsValue {
+        to_js(&self.sol.arm.config.to_json())
     }
 
-    /// `frameData` for every frame of `sequence`, concatenated (31 numbers per frame).
-    #[wasm_bindgen(js_name = frameDataAll)]
-    pub fn frame_data_all(&self, sequence: &str) -> Result<Float64Array, JsError> {
-        let n = self.sample_count();
-        let mut out = Vec::with_capacity(31 * n);
-        for i in 0..n {
-            out.extend(self.frame_vec(sequence, i).map_err(|e| JsError::new(&e))?);
-        }
-        Ok(Float64Array::from(&out[..]))
+    /// The box [xmin, ymin, zmin, xmax, ymax, zmax].
+    pub fn bounds(&self) -> Float64Array {
+        let [lo, hi] = self.sol.scene.bounds;
+        Float64Array::from(&[lo.x, lo.y, lo.z, hi.x, hi.y, hi.z][..])
     }
 
-    /// The speed profile sampled at `count` (≥ 2) evenly spaced times over [0, duration]:
-    /// `t, v, v̇, s` per time, for the editor's plots.
-    #[wasm_bindgen(js_name = speedCurve)]
-    pub fn speed_curve(&self, count: usize) -> Float64Array {
-        let Some(scene) = &self.scene else { return Float64Array::new_with_length(0) };
-        let n = count.clamp(2, 10_000);
-        let s0 = scene.speed.s(0.0);
-        let mut out = Vec::with_capacity(4 * n);
-        for i in 0..n {
-            let t = scene.duration * i as f64 / (n - 1) as f64;
-            let e = scene.speed.eval(t);
-            out.extend_from_slice(&[t, e.v, e.vdot, e.s - s0]);
+    /// Positions of `seq`'s samples, x y z per frame.
+    pub fn positions(&self, seq: Sequence) -> Float64Array {
+        positions(self.sol.samples(seq.into()))
+    }
+
+    /// Positions of the exact velocity samples, the reference when the method is not exact
+    /// (equal to `positions(Velocity)` when it is).
+    #[wasm_bindgen(js_name = exactPositions)]
+    pub fn exact_positions(&self) -> Float64Array {
+        positions(self.sol.exact_samples())
+    }
+
+    /// Every frame of `seq` in the [`FrameField`] layout.
+    pub fn frames(&self, seq: Sequence) -> Float64Array {
+        let samples = self.sol.samples(seq.into());
+        let period = 1.0 / self.sol.scene.fps;
+        let mut out = Vec::with_capacity(FrameField::Stride as usize * samples.len());
+        for smp in samples {
+            frame_record(smp, period, &mut out);
         }
         Float64Array::from(&out[..])
     }
 
-    /// Mesh surface `which` (0 = g, 1 = q) over the scene bounds at `resolution` cells per
-    /// axis; read the result with `meshPositions`, `meshNormals`, `meshIndices`.
-    #[wasm_bindgen(js_name = meshSurface)]
-    pub fn mesh_surface(&mut self, which: u32, resolution: u32) -> Result<(), JsError> {
-        let (Some(scene), Some(curve)) = (&self.scene, &self.curve) else {
-            return Err(JsError::new("no scene loaded"));
-        };
-        let s = if which == 0 { &curve.g } else { &curve.q };
-        self.mesh = self.mesher.mesh(s, scene.bounds, resolution).map_err(|e| JsError::new(&e.to_string()))?;
-        Ok(())
-    }
-
-    #[wasm_bindgen(js_name = meshPositions)]
-    pub fn mesh_positions(&self) -> Float32Array {
-        Float32Array::from(&self.mesh.positions[..])
-    }
-
-    #[wasm_bindgen(js_name = meshNormals)]
-    pub fn mesh_normals(&self) -> Float32Array {
-        Float32Array::from(&self.mesh.normals[..])
-    }
-
-    #[wasm_bindgen(js_name = meshIndices)]
-    pub fn mesh_indices(&self) -> Uint32Array {
-        Uint32Array::from(&self.mesh.indices[..])
-    }
-
-    /// Trace every component of the curve inside the bounds, and the one through the start;
-    /// returns the number of components. The active one (through the start) is
-    /// `activeComponent()`.
-    #[wasm_bindgen(js_name = traceCurve)]
-    pub fn trace_curve(&mut self) -> Result<usize, JsError> {
-        let (Some(scene), Some(curve)) = (&self.scene, &self.curve) else {
-            return Err(JsError::new("no scene loaded"));
-        };
-        let all = trace_scene(curve, &scene.bounds, scene.start).map_err(|e| JsError::new(&e.to_string()))?;
-        self.active = 0;
-        self.polylines = all;
-        Ok(self.polylines.len())
-    }
-
-    #[wasm_bindgen(js_name = activeComponent)]
-    pub fn active_component(&self) -> usize {
-        self.active
-    }
-
-    /// Points of component `i` as x, y, z triples.
-    #[wasm_bindgen(js_name = componentPoints)]
-    pub fn component_points(&self, i: usize) -> Float64Array {
-        let v: Vec<f64> = self
-            .polylines
-            .get(i)
-            .map_or(Vec::new(), |p| p.points.iter().flat_map(|q| q.to_array()).collect());
-        Float64Array::from(&v[..])
-    }
-
-    /// Whether component `i` is closed.
-    #[wasm_bindgen(js_name = componentClosed)]
-    pub fn component_closed(&self, i: usize) -> bool {
-        self.polylines.get(i).is_some_and(|p| p.closed)
-    }
-
-    fn arm_seq(&self, sequence: &str) -> Result<(&ArmSequences, &[velocurve_core::ArmPose]), JsError> {
-        let arm = self.arm.as_ref().ok_or_else(|| JsError::new("no scene loaded"))?;
-        match sequence {
-            "velocity" => Ok((arm, &arm.velocity)),
-            "linear" => Ok((arm, &arm.linear)),
-            _ => Err(JsError::new(&format!("unknown sequence '{sequence}'"))),
-        }
-    }
-
-    /// The arm's pose per frame of `sequence`: 14 numbers each, shoulder, elbow, wrist and hand
-    /// tip (xyz), then reached (1 or 0) and the distance from the tip to the target.
-    #[wasm_bindgen(js_name = armPoses)]
-    pub fn arm_poses(&self, sequence: &str) -> Result<Float64Array, JsError> {
-        let (_, poses) = self.arm_seq(sequence)?;
-        let mut v = Vec::with_capacity(14 * poses.len());
+    /// The arm's pose per frame of `seq` in the [`ArmField`] layout.
+    pub fn arm(&self, seq: Sequence) -> Float64Array {
+        let poses = self.sol.poses(seq.into());
+        let mut v = Vec::with_capacity(ArmField::Stride as usize * poses.len());
         for p in poses {
             for q in [p.shoulder, p.elbow, p.wrist, p.tip] {
                 v.extend_from_slice(&q.to_array());
@@ -275,50 +308,126 @@ impl Velocurve {
             v.push(if p.reached { 1.0 } else { 0.0 });
             v.push(p.distance);
         }
-        Ok(Float64Array::from(&v[..]))
+        Float64Array::from(&v[..])
     }
 
-    /// The arm's motion for `sequence` as a BVH file (the same text as `velocurve bvh`).
-    pub fn bvh(&self, sequence: &str) -> Result<String, JsError> {
-        let (arm, poses) = self.arm_seq(sequence)?;
-        let fps = self.scene.as_ref().map_or(24.0, |s| s.fps);
-        Ok(velocurve_core::bvh::write(&arm.config, poses, fps))
+    /// The speed profile at `count` (2 to 10,000) evenly spaced times, [`SpeedField`] layout.
+    #[wasm_bindgen(js_name = speedCurve)]
+    pub fn speed_curve(&self, count: usize) -> Float64Array {
+        let v: Vec<f64> = self.sol.speed_curve(count).iter().flat_map(|p| [p.t, p.v, p.vdot, p.s]).collect();
+        Float64Array::from(&v[..])
     }
 
-    /// The arm configuration in use (the scene's `arm`, or the automatic placement), as JSON.
-    #[wasm_bindgen(js_name = armJson)]
-    pub fn arm_json(&self) -> String {
-        self.arm.as_ref().map(|a| a.config.to_json().to_string()).unwrap_or_default()
+    /// Largest residual of the method's samples (distance off the curve).
+    #[wasm_bindgen(getter, js_name = maxResidual)]
+    pub fn max_residual(&self) -> f64 {
+        self.sol.errors.max_residual
     }
 
-    /// The method in use: "exact", "taylor" or "taylor-projected".
-    pub fn method(&self) -> String {
-        self.sampling.as_ref().map_or(Method::Exact, |s| s.method).name().to_string()
+    /// Largest |p_method − p_exact| (0 for exact).
+    #[wasm_bindgen(getter, js_name = maxPositionError)]
+    pub fn max_position_error(&self) -> f64 {
+        self.sol.errors.max_position_error
+    }
+
+    /// Largest timing error, as arc length (0 for exact).
+    #[wasm_bindgen(getter, js_name = maxTimingError)]
+    pub fn max_timing_error(&self) -> f64 {
+        self.sol.errors.max_timing_error
+    }
+
+    /// Singular points crossed, [`SingularField`] layout.
+    #[wasm_bindgen(js_name = singularPoints)]
+    pub fn singular_points(&self) -> Float64Array {
+        let v: Vec<f64> = self
+            .sol
+            .singular_points
+            .iter()
+            .flat_map(|p| [p.p.x, p.p.y, p.p.z, p.s, p.sigma])
+            .collect();
+        Float64Array::from(&v[..])
+    }
+
+    /// Every traced component's points, x y z, one after the other; component i is points
+    /// `componentStarts()[i] .. componentStarts()[i + 1]`. Component 0 passes through the start.
+    #[wasm_bindgen(js_name = componentPoints)]
+    pub fn component_points(&self) -> Float64Array {
+        let v: Vec<f64> =
+            self.sol.components.iter().flat_map(|c| c.points.iter().flat_map(|p| p.to_array())).collect();
+        Float64Array::from(&v[..])
+    }
+
+    /// Point offsets of the components (one more than their number).
+    #[wasm_bindgen(js_name = componentStarts)]
+    pub fn component_starts(&self) -> Uint32Array {
+        let mut v = vec![0u32];
+        for c in &self.sol.components {
+            v.push(v[v.len() - 1] + c.points.len() as u32);
+        }
+        Uint32Array::from(&v[..])
+    }
+
+    /// 1 where a component is closed.
+    #[wasm_bindgen(js_name = componentClosed)]
+    pub fn component_closed(&self) -> Uint8Array {
+        let v: Vec<u8> = self.sol.components.iter().map(|c| u8::from(c.closed)).collect();
+        Uint8Array::from(&v[..])
+    }
+
+    /// The arm's motion along `seq` as a BVH file (the text of `velocurve bvh`).
+    pub fn bvh(&self, seq: Sequence) -> String {
+        self.sol.bvh(seq.into())
+    }
+
+    /// Both sequences as CSV (the text of `velocurve sample --format csv`).
+    pub fn csv(&self) -> String {
+        self.sol.to_csv()
+    }
+
+    /// Counted work of the solve (see `SolveStats`): expressions compiled, Hessian evaluations
+    /// while sampling, accepted substeps, eq. (10) steps, and whether the trace was reused —
+    /// `[compiles, samplingHessians, substeps, eq10Steps, traceHessians, traceReused]`.
+    pub fn stats(&self) -> Float64Array {
+        let s = self.sol.stats;
+        let v = [
+            s.compiles as f64,
+            s.sampling_hessians as f64,
+            s.substeps as f64,
+            s.eq10_steps as f64,
+            s.trace_hessians as f64,
+            f64::from(u8::from(s.trace_reused)),
+        ];
+        Float64Array::from(&v[..])
     }
 }
 
-impl Velocurve {
-    /// The 31 numbers of `frameData` (see there).
-    fn frame_vec(&self, sequence: &str, n: usize) -> Result<Vec<f64>, String> {
-        let (Some(scene), Some(curve), Some(sm)) = (&self.scene, &self.curve, &self.sampling) else {
-            return Err("no scene loaded".into());
-        };
-        let seq = match sequence {
-            "velocity" => &sm.velocity,
-            "linear" => &sm.linear,
-            _ => return Err(format!("unknown sequence '{sequence}'")),
-        };
-        let smp = seq.get(n).ok_or_else(|| format!("frame {n} is out of range"))?;
-        let f = curve.frame(smp.p);
-        let k = if f.k.dot(smp.k) >= 0.0 { f.k } else { -f.k };
-        let t = 1.0 / scene.fps;
-        let vt = smp.v * t;
-        let terms = [vt * k, 0.5 * vt * vt * f.c, 0.5 * smp.vdot * t * t * k];
-        let mut out = Vec::with_capacity(31);
-        for v in [smp.p, f.grad_g, f.grad_q, k, f.c, terms[0], terms[1], terms[2]] {
-            out.extend_from_slice(&v.to_array());
-        }
-        out.extend_from_slice(&[f.sigma, smp.v, smp.vdot, t, smp.t, smp.s, smp.residual]);
-        Ok(out)
+/// Both surface meshes of a solution (g then q).
+#[wasm_bindgen]
+pub struct Meshes {
+    key: u64,
+    meshes: Rc<[Mesh; 2]>,
+}
+
+#[wasm_bindgen]
+impl Meshes {
+    /// The `Bundle.meshKey` these meshes belong to.
+    #[wasm_bindgen(getter)]
+    pub fn key(&self) -> String {
+        hex(self.key)
+    }
+
+    /// Vertex positions, x y z per vertex.
+    pub fn positions(&self, which: SurfaceId) -> Float32Array {
+        Float32Array::from(&self.meshes[which as usize].positions[..])
+    }
+
+    /// Unit normals, one per vertex.
+    pub fn normals(&self, which: SurfaceId) -> Float32Array {
+        Float32Array::from(&self.meshes[which as usize].normals[..])
+    }
+
+    /// Triangle vertex indices.
+    pub fn indices(&self, which: SurfaceId) -> Uint32Array {
+        Uint32Array::from(&self.meshes[which as usize].indices[..])
     }
 }

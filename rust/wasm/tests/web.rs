@@ -2,21 +2,25 @@
 //! (They use JS types, so they are compiled for wasm32 only.)
 #![cfg(target_arch = "wasm32")]
 
-use velocurve_wasm::Velocurve;
+use velocurve_wasm::{ArmField, Bundle, FrameField, Sequence, SurfaceId, Velocurve};
 use wasm_bindgen_test::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
 
 const SCENE: &str = include_str!("../../../tests/fixtures/sphere-plane.json");
 
+fn solve(h: &mut Velocurve, scene: &str) -> Bundle {
+    h.solve(scene).map_err(|_| "solve failed").unwrap()
+}
+
 /// The fixture: sphere ∩ plane z = 0.6 (circle of radius 0.8), v = 0.5 + 0.5 t for 2 s at
 /// 24 fps, stepped by eq. (10).
 #[wasm_bindgen_test]
 fn samples_the_fixture() {
     let mut h = Velocurve::new();
-    h.set_scene(SCENE).map_err(|_| "setScene failed").unwrap();
-    assert_eq!(h.sample_count(), 49);
-    let p = h.velocity_positions().unwrap().to_vec();
+    let b = solve(&mut h, SCENE);
+    assert_eq!(b.count(), 49);
+    let p = b.positions(Sequence::Velocity).to_vec();
     assert_eq!(p.len(), 49 * 3);
     assert_eq!(&p[0..3], &[0.8, 0.0, 0.6]);
     // One eq. (10) step by hand: k = (0, -1, 0), c = (-1.25, 0, 0), v = v' = 0.5, T = 1/24.
@@ -25,29 +29,36 @@ fn samples_the_fixture() {
     let x = 0.8 - 0.5 * (0.5 * t) * (0.5 * t) * 1.25;
     assert!((p[3] - x).abs() < 1e-15 && (p[4] - y).abs() < 1e-15, "got ({}, {})", p[3], p[4]);
     // Linear samples lie on the circle, the last at arc length s(2) = 2.
-    let l = h.linear_positions().unwrap().to_vec();
+    let l = b.positions(Sequence::Linear).to_vec();
     let (lx, ly) = (l[48 * 3], l[48 * 3 + 1]);
     let th = -2.0f64 / 0.8;
     assert!((lx - 0.8 * th.cos()).abs() < 1e-10 && (ly - 0.8 * th.sin()).abs() < 1e-10);
-    assert_eq!(h.length(), 2.0);
+    assert_eq!(b.length(), 2.0);
 }
 
 #[wasm_bindgen_test]
 fn bad_scene_keeps_the_previous_one() {
     let mut h = Velocurve::new();
-    h.set_scene(SCENE).map_err(|_| "setScene failed").unwrap();
-    assert!(h.set_scene(&SCENE.replace("z - 0.6", "z - sinn(0.6)")).is_err());
-    assert_eq!(h.sample_count(), 49);
+    solve(&mut h, SCENE);
+    let err = h.solve(&SCENE.replace("z - 0.6", "z - sinn(0.6)")).err().expect("an error");
+    // The error names its field as data, not only in the text.
+    let field = js_sys::Reflect::get(&err, &"field".into()).unwrap();
+    assert_eq!(field.as_string().as_deref(), Some("surfaces.q"));
+    let message = js_sys::Reflect::get(&err, &"message".into()).unwrap().as_string().unwrap();
+    assert!(message.starts_with("surfaces.q: unknown function 'sinn'"), "{message}");
+    // The previous solution stays: meshes still come from it.
+    assert!(h.meshes().is_ok());
 }
 
 #[wasm_bindgen_test]
 fn meshes_and_traces() {
     let mut h = Velocurve::new();
-    h.set_scene(SCENE).map_err(|_| "setScene failed").unwrap();
-    h.mesh_surface(0, 24).map_err(|_| "mesh failed").unwrap();
-    assert!(h.mesh_indices().length() > 300);
-    assert_eq!(h.trace_curve().map_err(|_| "trace failed").unwrap(), 1);
-    assert!(h.component_closed(0));
+    let b = solve(&mut h, &SCENE.replacen('{', "{\"resolution\": 24, ", 1));
+    let m = h.meshes().map_err(|_| "mesh failed").unwrap();
+    assert_eq!(m.key(), b.mesh_key());
+    assert!(m.indices(SurfaceId::G).length() > 300);
+    assert_eq!(b.component_starts().length() - 1, 1);
+    assert_eq!(b.component_closed().to_vec(), vec![1]);
 }
 
 /// frameData at frame 0 of the fixture: p = (0.8, 0, 0.6), ∇g = 2p, ∇q = e_z, k = (0, −1, 0),
@@ -55,9 +66,11 @@ fn meshes_and_traces() {
 #[wasm_bindgen_test]
 fn frame_data_holds_the_eq10_terms() {
     let mut h = Velocurve::new();
-    h.set_scene(SCENE).map_err(|_| "setScene failed").unwrap();
-    let f = h.frame_data("velocity", 0).map_err(|_| "frameData failed").unwrap().to_vec();
-    assert_eq!(f.len(), 31);
+    let b = solve(&mut h, SCENE);
+    let all = b.frames(Sequence::Velocity).to_vec();
+    let stride = FrameField::Stride as usize;
+    assert_eq!((stride, all.len()), (31, 49 * 31));
+    let f = &all[..stride];
     let t = 1.0 / 24.0;
     let want = [
         0.8,
@@ -90,16 +103,17 @@ fn frame_data_holds_the_eq10_terms() {
     }
     // σ = |∇g × ∇q| / (|∇g| |∇q|) = 1.6 / 2: the sine of the angle between the normals.
     assert!((f[24] - 0.8).abs() < 1e-15, "σ wanted 0.8, got {}", f[24]);
-    assert!(h.frame_data("velocity", 49).is_err());
+    assert_eq!(FrameField::Sigma as usize, 24);
 }
 
 /// The arm reaches every sample of the fixture, and the BVH has N + 1 frames.
 #[wasm_bindgen_test]
 fn arm_follows_the_samples() {
     let mut h = Velocurve::new();
-    h.set_scene(SCENE).map_err(|_| "setScene failed").unwrap();
-    let poses = h.arm_poses("velocity").map_err(|_| "armPoses failed").unwrap().to_vec();
-    let p = h.velocity_positions().unwrap().to_vec();
+    let b = solve(&mut h, SCENE);
+    let poses = b.arm(Sequence::Velocity).to_vec();
+    let p = b.positions(Sequence::Velocity).to_vec();
+    assert_eq!((ArmField::Stride as usize, ArmField::Tip as usize, ArmField::Reached as usize), (14, 9, 12));
     assert_eq!(poses.len(), 49 * 14);
     for n in 0..49 {
         let tip = &poses[14 * n + 9..14 * n + 12];
@@ -109,7 +123,7 @@ fn arm_follows_the_samples() {
         assert!(d < 1e-9, "frame {n}: tip {d} from the target");
         assert_eq!(poses[14 * n + 12], 1.0, "frame {n} unreached");
     }
-    let bvh = h.bvh("velocity").map_err(|_| "bvh failed").unwrap();
+    let bvh = b.bvh(Sequence::Velocity);
     assert!(bvh.contains("Frames: 49\n"));
 }
 
@@ -118,18 +132,19 @@ fn arm_follows_the_samples() {
 #[wasm_bindgen_test]
 fn crossing_cylinders_trace_both_ellipses() {
     let mut h = Velocurve::new();
-    h.set_scene(include_str!("../../../tests/fixtures/presets/crossing-cylinders.json"))
-        .map_err(|_| "setScene failed")
-        .unwrap();
-    assert_eq!(h.trace_curve().map_err(|_| "trace failed").unwrap(), 2);
+    let b = solve(&mut h, include_str!("../../../tests/fixtures/presets/crossing-cylinders.json"));
+    let starts = b.component_starts().to_vec();
+    assert_eq!(starts.len() - 1, 2);
+    let all = b.component_points().to_vec();
+    let component = |i: usize| all[3 * starts[i] as usize..3 * starts[i + 1] as usize].to_vec();
     for i in 0..2 {
-        let p = h.component_points(i).to_vec();
+        let p = component(i);
         // Each ellipse lies in one of the planes y = z and y = −z.
         let sign = if (p[1] - p[2]).abs() < 1e-6 { 1.0 } else { -1.0 };
         for q in p.chunks(3) {
             assert!((q[1] - sign * q[2]).abs() < 1e-6, "component {i} leaves its plane at {q:?}");
         }
     }
-    let (a, b) = (h.component_points(0).to_vec(), h.component_points(1).to_vec());
+    let (a, b) = (component(0), component(1));
     assert!(((a[1] - a[2]).abs() < 1e-6) != ((b[1] - b[2]).abs() < 1e-6), "the same ellipse twice");
 }

@@ -1,0 +1,294 @@
+//! One pipeline: [`Scene::solve`] → [`Solution`], everything computed for one scene, once.
+//!
+//! ```text
+//! Scene (validated, g and q compiled once)
+//!   └─ solve ─┬─ sample: the velocity sequence (the scene's method: eq. 10, eq. 10 projected,
+//!             │          or exact), the linear sequence (exact, equal arc length), and — when
+//!             │          the method is not exact — the exact velocity sequence as the reference;
+//!             │          each sample keeps the frame (∇g, ∇q, k, c, σ; eqs. 3 and 5) evaluated
+//!             │          when it was made
+//!             ├─ errors: the method against the exact sequence (from the sequences above)
+//!             ├─ arm:    IK for both sequences (section 2.4), hand from the kept k and c
+//!             └─ trace:  every component of the curve in the box, for display (reused from a
+//!                        previous solution when g, q, params, bounds and start are unchanged)
+//! ```
+//! Meshes are not part of a solution: they depend on g, q, params, bounds and resolution only,
+//! so [`Scene::mesh_key`] says when a mesh can be kept and [`Solution::mesh`] makes one from
+//! the solution's compiled surfaces.
+//!
+//! The CLI, the wasm layer and the benchmarks all call [`Scene::solve`] (or
+//! [`Scene::solve_reusing`]); one JSON writer and one CSV writer ([`Solution::to_json`],
+//! [`Solution::to_csv`]) serve the CLI and the page.
+
+mod output;
+
+use crate::curve::Curve;
+use crate::ik::{solve_sequence, ArmConfig, ArmPose, Target};
+use crate::mesh::{Mesh, Mesher};
+use crate::sampler::{method_errors, sample, Method, MethodErrors, Sample, SampleSpec, SingularPoint};
+use crate::scene::Scene;
+use crate::surface::eval_counts;
+use crate::trace::{trace_scene, Polyline};
+use crate::Error;
+use std::hash::{Hash, Hasher};
+
+/// Which sequence of a solution.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Sequence {
+    /// The velocity sequence: the scene's method (eq. 10 or exact timing).
+    Velocity,
+    /// The linear (equal arc-length) sequence, the paper's baseline (Figs. 4, 7).
+    Linear,
+}
+
+impl Sequence {
+    pub fn parse(s: &str) -> Option<Sequence> {
+        match s {
+            "velocity" => Some(Sequence::Velocity),
+            "linear" => Some(Sequence::Linear),
+            _ => None,
+        }
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Sequence::Velocity => "velocity",
+            Sequence::Linear => "linear",
+        }
+    }
+}
+
+/// Which surface: g or q (eq. 1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Which {
+    G,
+    Q,
+}
+
+/// The arm's poses for both sequences (the paper's "skeleton sequence", section 2.5).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmSequences {
+    /// The arm used: the scene's, or the automatic placement ([`ArmConfig::auto`]).
+    pub config: ArmConfig,
+    pub velocity: Vec<ArmPose>,
+    pub linear: Vec<ArmPose>,
+}
+
+/// The work one solve did, counted (not estimated): what the pipeline promises is checked
+/// against these in the tests and printed by the benchmarks.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SolveStats {
+    /// Expressions compiled during the solve (g and q when the scene was not compiled yet).
+    pub compiles: u64,
+    /// Hessian evaluations (frames, eq. 5) while sampling, per surface: one at the start (shared
+    /// by every sequence), one per accepted march substep, one per eq. (10) step — so
+    /// `sampling_hessians == 1 + substeps + eq10_steps`, and none per sample afterwards.
+    pub sampling_hessians: u64,
+    /// Accepted substeps of every march.
+    pub substeps: u64,
+    /// Steps of eq. (10) (methods taylor and taylor-projected: one per frame after the first).
+    pub eq10_steps: u64,
+    /// Hessian evaluations of the display trace (0 when it was reused).
+    pub trace_hessians: u64,
+    /// Whether the trace came from the previous solution.
+    pub trace_reused: bool,
+}
+
+/// Everything computed for one scene.
+#[derive(Clone, Debug)]
+pub struct Solution {
+    /// The scene solved.
+    pub scene: Scene,
+    /// Its curve g = q = 0, compiled (eq. 1).
+    pub curve: Curve,
+    pub method: Method,
+    /// s(duration) − s(0): the signed arc length travelled.
+    pub length: f64,
+    pub velocity: Vec<Sample>,
+    pub linear: Vec<Sample>,
+    /// The exact velocity sequence when the method is not exact (the error readout's reference,
+    /// drawn as ghosts); `None` for `exact`, whose velocity sequence is that sequence.
+    pub exact: Option<Vec<Sample>>,
+    /// Singular points crossed by the method's sequences.
+    pub singular_points: Vec<SingularPoint>,
+    /// The method against exact.
+    pub errors: MethodErrors,
+    pub arm: ArmSequences,
+    /// The traced components inside the box; index 0 is the one through the start.
+    pub components: Vec<Polyline>,
+    pub stats: SolveStats,
+}
+
+/// A hash of the scene parts a result depends on (stable for a given build).
+fn key(f: impl FnOnce(&mut std::hash::DefaultHasher)) -> u64 {
+    let mut h = std::hash::DefaultHasher::new();
+    f(&mut h);
+    h.finish()
+}
+
+impl Scene {
+    fn hash_surfaces(&self, h: &mut std::hash::DefaultHasher) {
+        (&self.g, &self.q).hash(h);
+        for (name, v) in &self.params {
+            (name, v.to_bits()).hash(h);
+        }
+        for b in &self.bounds {
+            b.to_array().map(f64::to_bits).hash(h);
+        }
+    }
+
+    /// What a surface mesh depends on: g, q, params, bounds and resolution. Equal keys, equal
+    /// meshes.
+    pub fn mesh_key(&self) -> u64 {
+        key(|h| {
+            self.hash_surfaces(h);
+            self.resolution.hash(h);
+        })
+    }
+
+    /// What the display trace depends on: g, q, params, bounds and start.
+    pub fn trace_key(&self) -> u64 {
+        key(|h| {
+            self.hash_surfaces(h);
+            self.start.to_array().map(f64::to_bits).hash(h);
+        })
+    }
+
+    /// Solve the scene: see the module docs.
+    pub fn solve(&self) -> Result<Solution, Error> {
+        self.solve_reusing(None)
+    }
+
+    /// Solve the scene, keeping `previous`'s trace when [`Scene::trace_key`] is unchanged.
+    pub fn solve_reusing(&self, previous: Option<&Solution>) -> Result<Solution, Error> {
+        let c0 = eval_counts();
+        let curve = self.curve()?;
+        let c1 = eval_counts();
+        let sampling = sample(
+            &SampleSpec {
+                curve: &curve,
+                start: self.start,
+                reverse: self.reverse,
+                speed: &self.speed,
+                timing: self.timing(),
+                method: self.method,
+                max_step: self.max_step(),
+            },
+            true,
+        )?;
+        let c2 = eval_counts();
+        let errors = method_errors(&curve, &sampling, self.max_step());
+        let arm = arm_poses(self, &sampling.velocity, &sampling.linear);
+        let c3 = eval_counts();
+        let reuse = previous.filter(|p| p.scene.trace_key() == self.trace_key());
+        let components = match reuse {
+            Some(p) => p.components.clone(),
+            None => trace_scene(&curve, &self.bounds, self.start)?,
+        };
+        let c4 = eval_counts();
+        let eq10_steps = if self.method == Method::Exact { 0 } else { self.timing().frames() as u64 };
+        let stats = SolveStats {
+            compiles: c1.compiles - c0.compiles,
+            // Each frame evaluates both surfaces' Hessians.
+            sampling_hessians: (c2.hessians - c1.hessians) / 2,
+            substeps: sampling.substeps as u64,
+            eq10_steps,
+            trace_hessians: (c4.hessians - c3.hessians) / 2,
+            trace_reused: reuse.is_some(),
+        };
+        debug_assert_eq!(c3.hessians, c2.hessians, "errors and arm must not evaluate Hessians");
+        Ok(Solution {
+            scene: self.clone(),
+            curve,
+            method: sampling.method,
+            length: sampling.length,
+            velocity: sampling.velocity,
+            linear: sampling.linear,
+            exact: sampling.exact,
+            singular_points: sampling.singular_points,
+            errors,
+            arm,
+            components,
+            stats,
+        })
+    }
+}
+
+/// Solve the arm for both sequences: targets are the samples, with the travel tangent k and
+/// the curvature vector c (eq. 5) kept in each for the hand orientation.
+fn arm_poses(scene: &Scene, velocity: &[Sample], linear: &[Sample]) -> ArmSequences {
+    let targets =
+        |seq: &[Sample]| -> Vec<Target> { seq.iter().map(|s| Target { p: s.p, k: s.k, c: s.c_or_zero() }).collect() };
+    let (tv, tl) = (targets(velocity), targets(linear));
+    let config = scene.arm.clone().unwrap_or_else(|| {
+        let pts: Vec<_> = tv.iter().chain(&tl).map(|t| t.p).collect();
+        ArmConfig::auto(&pts)
+    });
+    let velocity = solve_sequence(&config, &tv);
+    let linear = solve_sequence(&config, &tl);
+    ArmSequences { config, velocity, linear }
+}
+
+/// One point of the speed profile (eq. 6): time, v, v̇ and the arc length s(t) − s(0).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpeedPoint {
+    pub t: f64,
+    pub v: f64,
+    pub vdot: f64,
+    pub s: f64,
+}
+
+impl Solution {
+    /// The samples of `seq`.
+    pub fn samples(&self, seq: Sequence) -> &[Sample] {
+        match seq {
+            Sequence::Velocity => &self.velocity,
+            Sequence::Linear => &self.linear,
+        }
+    }
+
+    /// The arm's poses along `seq`.
+    pub fn poses(&self, seq: Sequence) -> &[ArmPose] {
+        match seq {
+            Sequence::Velocity => &self.arm.velocity,
+            Sequence::Linear => &self.arm.linear,
+        }
+    }
+
+    /// The exact velocity samples: the reference sequence, or the velocity sequence itself when
+    /// the method is exact.
+    pub fn exact_samples(&self) -> &[Sample] {
+        self.exact.as_deref().unwrap_or(&self.velocity)
+    }
+
+    /// The speed profile at `count` (2 to 10,000) evenly spaced times over [0, duration].
+    pub fn speed_curve(&self, count: usize) -> Vec<SpeedPoint> {
+        let sc = &self.scene;
+        let n = count.clamp(2, 10_000);
+        let s0 = sc.speed.s(0.0);
+        (0..n)
+            .map(|i| {
+                let t = sc.duration * i as f64 / (n - 1) as f64;
+                let e = sc.speed.eval(t);
+                SpeedPoint { t, v: e.v, vdot: e.vdot, s: e.s - s0 }
+            })
+            .collect()
+    }
+
+    /// Mesh surface `which` over the scene's bounds at its resolution, from the compiled
+    /// surfaces (no recompile). Cache it by [`Scene::mesh_key`].
+    pub fn mesh(&self, mesher: &mut Mesher, which: Which) -> Result<Mesh, Error> {
+        let s = match which {
+            Which::G => &self.curve.g,
+            Which::Q => &self.curve.q,
+        };
+        mesher.mesh(s, self.scene.bounds, self.scene.resolution)
+    }
+
+    /// The arm's motion along `seq` as a BVH file.
+    pub fn bvh(&self, seq: Sequence) -> String {
+        crate::bvh::write(&self.arm.config, self.poses(seq), self.scene.fps)
+    }
+}
+
+#[cfg(test)]
+mod tests;
