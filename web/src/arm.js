@@ -1,10 +1,13 @@
 // The arm of one view: upper arm, forearm and hand as cylinders between the joints, the joints
-// as spheres, driven by the core's armPoses (14 floats per frame: shoulder, elbow, wrist, hand
-// tip xyz, reached 1/0, distance to the target). A frame whose target is out of reach draws a
-// red line from the hand tip to the target. show(n) only moves existing objects.
+// as spheres, driven by the core's arm poses (layout.arm, the ArmField enum of rust/wasm:
+// shoulder, elbow, wrist, hand tip xyz, reached 1/0, distance to the target). A frame whose
+// target is out of reach draws a red line from the hand tip to the target. show(n) only moves
+// existing objects.
 import * as THREE from 'three';
+import { layout } from './layout.js';
 
-export const ARM_FLOATS = 14;
+/** The joints in layout.arm, shoulder to hand tip. */
+const JOINT_FIELDS = ['Shoulder', 'Elbow', 'Wrist', 'Tip'];
 const SEGMENT = 0xc9ced6;
 const MISS = 0xe53935;
 
@@ -48,17 +51,18 @@ export function createArm(scene, layer, jointColor) {
     mesh.scale.set(r, Math.max(len, 1e-9), r);
   }
 
-  /** Poses (Float64Array, 14 per frame) or null to hide the arm; `xyz` are the targets. */
+  /** Poses (Float64Array, layout.arm.Stride per frame) or null to hide the arm; `xyz` are the
+   * targets. */
   function setPoses(p, xyz, sceneRadius) {
-    poses = p && p.length >= ARM_FLOATS ? p : null;
+    poses = p && p.length >= layout.arm.Stride ? p : null;
     targets = xyz;
     group.visible = enabled && poses !== null;
     if (!poses) return;
     // Segment thickness from the arm's own size: the summed bone lengths of frame 0.
     let total = 0;
     for (let j = 0; j < 3; j++) {
-      _a.fromArray(poses, 3 * j);
-      _b.fromArray(poses, 3 * j + 3);
+      _a.fromArray(poses, layout.arm[JOINT_FIELDS[j]]);
+      _b.fromArray(poses, layout.arm[JOINT_FIELDS[j + 1]]);
       total += _a.distanceTo(_b);
     }
     radius = Math.min(Math.max(total * 0.022, sceneRadius * 0.004), sceneRadius * 0.03);
@@ -67,28 +71,29 @@ export function createArm(scene, layer, jointColor) {
   /** Move the arm to frame n. */
   function show(n) {
     if (!poses) return;
-    const count = poses.length / ARM_FLOATS;
-    const i = Math.min(Math.max(n, 0), count - 1) * ARM_FLOATS;
+    const A = layout.arm;
+    const count = poses.length / A.Stride;
+    const i = Math.min(Math.max(n, 0), count - 1) * A.Stride;
     for (let j = 0; j < 3; j++) {
-      _a.fromArray(poses, i + 3 * j);
-      _b.fromArray(poses, i + 3 * j + 3);
+      _a.fromArray(poses, i + A[JOINT_FIELDS[j]]);
+      _b.fromArray(poses, i + A[JOINT_FIELDS[j + 1]]);
       placeCylinder(segments[j], _a, _b, radius * WIDTHS[j]);
     }
     for (let j = 0; j < 4; j++) {
-      joints[j].position.fromArray(poses, i + 3 * j);
+      joints[j].position.fromArray(poses, i + A[JOINT_FIELDS[j]]);
       joints[j].scale.setScalar(radius * JOINTS[j]);
     }
     // A short pedestal under the shoulder: the arm's root.
-    _a.fromArray(poses, i);
+    _a.fromArray(poses, i + A.Shoulder);
     _b.copy(_a);
     _b.z -= radius * 6;
     placeCylinder(base, _b, _a, radius * 2.2);
-    const reached = poses[i + 12] > 0.5;
+    const reached = poses[i + A.Reached] > 0.5;
     miss.visible = !reached && targets !== null;
     if (miss.visible) {
       const arr = missGeo.attributes.position.array;
       for (let k = 0; k < 3; k++) {
-        arr[k] = poses[i + 9 + k];
+        arr[k] = poses[i + A.Tip + k];
         arr[3 + k] = targets[3 * n + k];
       }
       missGeo.attributes.position.needsUpdate = true;

@@ -7,8 +7,8 @@ export function createClient({ onBusy = () => {} } = {}) {
   const worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
   let nextId = 1;
   let newest = 0; // id of the newest compute request
-  let inFlight = null; // {id, resolve, reject}
-  let queued = null; // {sceneJson, have, resolve, reject}, not yet posted
+  let inFlight = null; // {id, resolve}
+  let queued = null; // {sceneJson, have, resolve}, not yet posted
   const calls = new Map(); // id → {resolve, reject} for bvh/csv
 
   const busy = () => onBusy(Boolean(inFlight || queued));
@@ -16,7 +16,7 @@ export function createClient({ onBusy = () => {} } = {}) {
   function post(req) {
     const id = nextId++;
     newest = id;
-    inFlight = { id, resolve: req.resolve, reject: req.reject };
+    inFlight = { id, resolve: req.resolve };
     worker.postMessage({ id, type: 'compute', sceneJson: req.sceneJson, have: req.have() });
   }
 
@@ -25,7 +25,7 @@ export function createClient({ onBusy = () => {} } = {}) {
     if (call) {
       calls.delete(data.id);
       if (data.error !== undefined) call.reject(new Error(data.error));
-      else call.resolve(data.text);
+      else call.resolve(data.text ?? data.layout);
       return;
     }
     if (!inFlight || inFlight.id !== data.id) return;
@@ -40,7 +40,7 @@ export function createClient({ onBusy = () => {} } = {}) {
     } else if (data.id !== newest) {
       done.resolve({ stale: true });
     } else if (data.error !== undefined) {
-      done.resolve({ error: data.error });
+      done.resolve({ error: data.error, field: data.field ?? null });
     } else {
       done.resolve({ bundle: data.bundle });
     }
@@ -48,17 +48,17 @@ export function createClient({ onBusy = () => {} } = {}) {
   };
   worker.onerror = (e) => {
     const msg = `the core worker failed: ${e.message ?? 'unknown error'}`;
-    inFlight?.resolve({ error: msg });
-    queued?.resolve({ error: msg });
+    inFlight?.resolve({ error: msg, field: null });
+    queued?.resolve({ error: msg, field: null });
     inFlight = queued = null;
     busy();
   };
 
   /** Compute a scene (JSON text). `have()` returns the {meshKey, traceKey} the page already
-   * draws, evaluated when the request is posted. Resolves {bundle} | {error} | {stale}. */
+   * draws, evaluated when the request is posted. Resolves {bundle} | {error, field} | {stale}. */
   function compute(sceneJson, have = () => ({})) {
-    return new Promise((resolve, reject) => {
-      const req = { sceneJson, have, resolve, reject };
+    return new Promise((resolve) => {
+      const req = { sceneJson, have, resolve };
       if (inFlight) {
         queued?.resolve({ stale: true });
         queued = req;
@@ -78,9 +78,19 @@ export function createClient({ onBusy = () => {} } = {}) {
     });
   }
 
+  /** The core's buffer layouts ({frame, arm, speed, singular}: field → offset, and Stride). */
+  function layout() {
+    const id = nextId++;
+    return new Promise((resolve, reject) => {
+      calls.set(id, { resolve, reject });
+      worker.postMessage({ id, type: 'layout' });
+    });
+  }
+
   return {
     compute,
     exportText,
+    layout,
     get busy() {
       return Boolean(inFlight || queued);
     },

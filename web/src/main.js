@@ -6,7 +6,8 @@ import GUI from 'lil-gui';
 import { createClient } from './client.js';
 import { createViews, LAYER_LINEAR, LAYER_VELOCITY } from './views.js';
 import { createObjects, COLORS } from './objects.js';
-import { createArm, ARM_FLOATS } from './arm.js';
+import { createArm } from './arm.js';
+import { layout, setLayout } from './layout.js';
 import { createOverlay } from './overlay.js';
 import { createSpeedEditor } from './speedEditor.js';
 import { createPlots } from './plots.js';
@@ -32,7 +33,17 @@ const display = {
   resolution: 48,
 };
 
-function main() {
+async function main() {
+  const client = createClient({
+    onBusy(b) {
+      // The drawing of an answer runs after this callback: report idle once it is done.
+      if (b) body.dataset.busy = 'true';
+      else setTimeout(() => (body.dataset.busy = String(client.busy)), 0);
+    },
+  });
+  // The buffer layouts come from the core; every module reads them.
+  setLayout(await client.layout());
+
   const views = createViews($('gl'), [$('label-linear'), $('label-velocity')]);
   const objects = createObjects(views.scene);
   const arms = [
@@ -47,14 +58,6 @@ function main() {
   let current = null; // the bundle drawn
   let revision = 0;
   const drawn = { meshKey: null, traceKey: null };
-
-  const client = createClient({
-    onBusy(b) {
-      // The drawing of an answer runs after this callback: report idle once it is done.
-      if (b) body.dataset.busy = 'true';
-      else setTimeout(() => (body.dataset.busy = String(client.busy)), 0);
-    },
-  });
 
   const panel = createPanel($('side'), {
     presets: PRESETS,
@@ -97,10 +100,11 @@ function main() {
     if (res.stale) return res;
     revision++;
     if (res.error !== undefined) {
-      panel.showError(res.error);
+      panel.showError(res.error, res.field);
       if (keepDraft && valid) saveDraft(sent, valid);
     } else {
       panel.showError('');
+      res.bundle.sceneText = sceneText(sent);
       draw(res.bundle, reframe);
       valid = res.bundle.scene;
       draft = structuredClone(valid);
@@ -159,7 +163,7 @@ function main() {
     panel.showErrors(b.method, b.errors);
     $('btn-bvh').disabled = !b.hasBvh;
     $('btn-bvh').title = b.hasBvh ? '' : 'needs bvh() from the core (not in this build)';
-    const sing = b.singular.length / 3;
+    const sing = b.singular.length / layout.singular.Stride;
     const missV = countUnreached(b.velocity.arm);
     const missL = countUnreached(b.linear.arm);
     const armText = !b.velocity.arm
@@ -183,14 +187,16 @@ function main() {
   function countUnreached(arm) {
     if (!arm) return 0;
     let n = 0;
-    for (let i = 12; i < arm.length; i += ARM_FLOATS) if (arm[i] < 0.5) n++;
+    const A = layout.arm;
+    for (let i = A.Reached; i < arm.length; i += A.Stride) if (arm[i] < 0.5) n++;
     return n;
   }
 
   function unreachedMask(arm, count) {
     if (!arm) return null;
     const m = new Uint8Array(count);
-    for (let i = 0; i < count; i++) m[i] = arm[i * ARM_FLOATS + 12] < 0.5 ? 1 : 0;
+    const A = layout.arm;
+    for (let i = 0; i < count; i++) m[i] = arm[i * A.Stride + A.Reached] < 0.5 ? 1 : 0;
     return m;
   }
 
@@ -215,7 +221,9 @@ function main() {
     // far off); then only its hand comes into view.
     const arm = b.velocity.arm;
     if (arm) {
-      const withArm = [...arrays, arm.filter((_, i) => i % ARM_FLOATS < 12)];
+      // The joints' xyz of every frame (the fields before Reached).
+      const A = layout.arm;
+      const withArm = [...arrays, arm.filter((_, i) => i % A.Stride < A.Reached)];
       if (size(withArm) <= 1.6 * size(arrays)) arrays.splice(0, arrays.length, ...withArm);
     }
     if (!views.fitPoints(arrays)) views.frame(b.scene.bounds);
@@ -303,13 +311,13 @@ function main() {
       try {
         scene = JSON.parse(text);
       } catch (e) {
-        panel.showError(`scene: invalid JSON in ${name}: ${e.message}`);
+        panel.showError(`scene: invalid JSON in ${name}: ${e.message}`, 'scene');
         return;
       }
       notice(`Imported ${name}.`);
       load(scene, { reframe: true });
     },
-    (e) => panel.showError(`scene: ${e.message}`),
+    (e) => panel.showError(`scene: ${e.message}`, 'scene'),
   );
   $('btn-csv').addEventListener('click', async () => {
     if (!current) return;

@@ -4,6 +4,7 @@
 // otherwise updated in place; a frame change touches two marker instances and nothing else.
 import * as THREE from 'three';
 import { LAYER_LINEAR, LAYER_VELOCITY } from './views.js';
+import { layout } from './layout.js';
 
 export const COLORS = {
   g: 0x5c6bc0,
@@ -18,7 +19,8 @@ export const COLORS = {
   start: 0xffffff,
 };
 
-const MAX_COMPONENTS = 32;
+/** Curve lines kept ready: the core traces at most 64 components (trace::MAX_COMPONENTS). */
+const MAX_COMPONENTS = 64;
 const MAX_SINGULAR = 64;
 
 function surfaceMaterial(color) {
@@ -213,11 +215,13 @@ export function createObjects(scene) {
     }
   }
 
-  /** Mark the singular points (xyz) and the start point. */
-  function setPoints(singularXyz, startXyz, r) {
-    const n = Math.min(singularXyz.length / 3, MAX_SINGULAR);
+  /** Mark the singular points (layout.singular records) and the start point. */
+  function setPoints(points, startXyz, r) {
+    const L = layout.singular;
+    const n = Math.min(points.length / L.Stride, MAX_SINGULAR);
     for (let i = 0; i < n; i++) {
-      m4.makeScale(r, r, r).setPosition(singularXyz[3 * i], singularXyz[3 * i + 1], singularXyz[3 * i + 2]);
+      const j = i * L.Stride + L.P;
+      m4.makeScale(r, r, r).setPosition(points[j], points[j + 1], points[j + 2]);
       singular.setMatrixAt(i, m4);
     }
     singular.count = n;
@@ -230,9 +234,6 @@ export function createObjects(scene) {
   const pickables = () => lines.filter((l) => l.visible);
 
   const display = {
-    set surfaces(v) {
-      surfaces.forEach((m) => (m.visible = v));
-    },
     set surfaceG(v) {
       surfaces[0].visible = v;
     },

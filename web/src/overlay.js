@@ -1,28 +1,18 @@
 // The math overlay at the current frame: arrows for ∇g, ∇q, the travel tangent k (eq. 3) and
 // the curvature vector c (eq. 5) at each view's sample, and a panel with their values and the
 // three terms of eq. (10), p_{n+1} = p_n + vT·k + ½(vT)²·c + ½v̇T²·k, read from the core's
-// frameData (31 floats per frame, precomputed for every frame by the worker).
+// frame records (layout.frame: FrameField of rust/wasm, precomputed for every frame).
 import * as THREE from 'three';
 import { LAYERS } from './views.js';
-
-export const FRAME_FLOATS = 31;
-// Offsets into one frame's 31 floats.
-const P = 0;
-const GG = 3;
-const GQ = 6;
-const K = 9;
-const C = 12;
-const TERM1 = 15;
-const TERM2 = 18;
-const TERM3 = 21;
-const SIGMA = 24;
+import { layout } from './layout.js';
 
 export const ARROW_COLORS = { gradG: 0x8c9eff, gradQ: 0x64ffda, k: 0xffffff, c: 0xff5252 };
+/** The arrows: kind and its field in layout.frame. */
 const KINDS = [
-  ['gradG', GG],
-  ['gradQ', GQ],
-  ['k', K],
-  ['c', C],
+  ['gradG', 'GradG'],
+  ['gradQ', 'GradQ'],
+  ['k', 'K'],
+  ['c', 'C'],
 ];
 
 const _o = new THREE.Vector3();
@@ -54,17 +44,17 @@ export function createOverlay(scene, panel) {
   const cells = {};
   for (const el of panel.querySelectorAll('[data-cell]')) cells[el.dataset.cell] = el;
 
-  /** Per-frame data of both sequences (Float64Array, 31 floats per frame each). */
+  /** Per-frame data of both sequences (Float64Array, layout.frame.Stride floats per frame). */
   function setFrames(linearFrames, velocityFrames, sceneRadius) {
     frames = [linearFrames, velocityFrames];
     length = sceneRadius * 0.3;
   }
 
   function placeArrows(set, f, i) {
-    _o.fromArray(f, i + P);
+    _o.fromArray(f, i + layout.frame.P);
     for (let j = 0; j < KINDS.length; j++) {
       const a = set[j];
-      _v.fromArray(f, i + KINDS[j][1]);
+      _v.fromArray(f, i + layout.frame[KINDS[j][1]]);
       const m = _v.length();
       a.visible = enabled && m > 1e-12 && Number.isFinite(m);
       if (!a.visible) continue;
@@ -87,18 +77,20 @@ export function createOverlay(scene, panel) {
   const norm = (f, i) => fmt(Math.hypot(f[i], f[i + 1], f[i + 2]));
 
   function fillPanel(f, i) {
-    cells.p.textContent = vec(f, i + P);
-    cells.gradG.textContent = vec(f, i + GG);
-    cells.gradQ.textContent = vec(f, i + GQ);
-    cells.k.textContent = vec(f, i + K);
-    cells.c.textContent = `${vec(f, i + C)}  |c| = ${norm(f, i + C)}`;
-    cells.sigma.textContent = fmt(f[i + SIGMA]);
-    cells.v.textContent = fmt(f[i + 25]);
-    cells.vdot.textContent = fmt(f[i + 26]);
-    cells.T.textContent = fmt(f[i + 27]);
-    cells.t.textContent = fmt(f[i + 28]);
-    cells.s.textContent = fmt(f[i + 29]);
-    cells.residual.textContent = fmt(f[i + 30]);
+    const L = layout.frame;
+    const [TERM1, TERM2, TERM3] = [L.TermV, L.TermC, L.TermA];
+    cells.p.textContent = vec(f, i + L.P);
+    cells.gradG.textContent = vec(f, i + L.GradG);
+    cells.gradQ.textContent = vec(f, i + L.GradQ);
+    cells.k.textContent = vec(f, i + L.K);
+    cells.c.textContent = `${vec(f, i + L.C)}  |c| = ${norm(f, i + L.C)}`;
+    cells.sigma.textContent = fmt(f[i + L.Sigma]);
+    cells.v.textContent = fmt(f[i + L.V]);
+    cells.vdot.textContent = fmt(f[i + L.Vdot]);
+    cells.T.textContent = fmt(f[i + L.Period]);
+    cells.t.textContent = fmt(f[i + L.Time]);
+    cells.s.textContent = fmt(f[i + L.S]);
+    cells.residual.textContent = fmt(f[i + L.Residual]);
     cells.term1.textContent = `${vec(f, i + TERM1)}  |·| = ${norm(f, i + TERM1)}`;
     cells.term2.textContent = `${vec(f, i + TERM2)}  |·| = ${norm(f, i + TERM2)}`;
     cells.term3.textContent = `${vec(f, i + TERM3)}  |·| = ${norm(f, i + TERM3)}`;
@@ -110,16 +102,17 @@ export function createOverlay(scene, panel) {
 
   /** Show frame n: arrows in both views, the panel for the velocity sequence. */
   function show(n) {
+    const stride = layout.frame?.Stride ?? Infinity;
     for (let v = 0; v < 2; v++) {
       const f = frames[v];
-      if (!f || (n + 1) * FRAME_FLOATS > f.length) {
+      if (!f || (n + 1) * stride > f.length) {
         for (const a of sets[v]) a.visible = false;
         continue;
       }
-      placeArrows(sets[v], f, n * FRAME_FLOATS);
+      placeArrows(sets[v], f, n * stride);
     }
     const f = frames[1];
-    if (f && (n + 1) * FRAME_FLOATS <= f.length && panel.open !== false) fillPanel(f, n * FRAME_FLOATS);
+    if (f && (n + 1) * stride <= f.length && panel.open !== false) fillPanel(f, n * stride);
   }
 
   return {

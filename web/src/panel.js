@@ -41,7 +41,10 @@ export function createPanel(root, { onEdit, onPreset, presets }) {
   function addParam() {
     const name = newName.value.trim();
     if (!NAME_RE.test(name)) {
-      showError(`params: '${name}' is not a parameter name (a letter, then letters, digits or '_')`);
+      showError(
+        `params: '${name}' is not a parameter name (a letter, then letters, digits or '_')`,
+        'params',
+      );
       return;
     }
     newName.value = '';
@@ -141,11 +144,11 @@ export function createPanel(root, { onEdit, onPreset, presets }) {
     }
   }
 
-  /** The core's message inline; the field it names is marked invalid. '' clears. */
-  function showError(msg) {
+  /** The core's message inline; `field` (the core's Error.field, null when the error is about
+   * no one field) is marked invalid. '' clears. */
+  function showError(msg, field = null) {
     alert.textContent = msg;
     alert.hidden = !msg;
-    const field = msg.split(':', 1)[0];
     gIn.setAttribute('aria-invalid', String(field === 'surfaces.g'));
     qIn.setAttribute('aria-invalid', String(field === 'surfaces.q'));
     for (const [name, r] of rows) {

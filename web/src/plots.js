@@ -11,6 +11,7 @@ import {
   drawCursor,
   PLOT_COLORS,
 } from './plotkit.js';
+import { layout } from './layout.js';
 
 function dots(ctx, f, xs, ys, color, r = 2) {
   ctx.fillStyle = color;
@@ -25,7 +26,7 @@ function dots(ctx, f, xs, ys, color, r = 2) {
 }
 
 export function createPlots(canvasV, canvasDs) {
-  let data = null; // {speed, tV, vV, tL, chordV, chordL, length, duration, fps}
+  let data = null; // {speed, tV, vV, tL, vLin, chordV, chordL, length, duration}: see setData
   let fV = null;
   let fD = null;
   let cursorT = 0;
@@ -35,10 +36,11 @@ export function createPlots(canvasV, canvasDs) {
     if (!data) return;
     const { speed, tV, vV, tL, length, duration } = data;
     let vmax = Math.abs(length / duration);
-    for (let i = 1; i < speed.length; i += 4) vmax = Math.max(vmax, speed[i]);
+    const S = layout.speed;
+    for (let i = S.V; i < speed.length; i += S.Stride) vmax = Math.max(vmax, speed[i]);
     fV = frameOf(rectOf(w, h), 0, duration, 0, vmax > 0 ? vmax * 1.15 : 1);
     drawAxes(ctx, fV, { title: 'v(t)', xLabel: 't [s]' });
-    strokeSeries(ctx, fV, speed, 4, 0, 1, PLOT_COLORS.curve, 1.5);
+    strokeSeries(ctx, fV, speed, S.Stride, S.T, S.V, PLOT_COLORS.curve, 1.5);
     const vl = Math.abs(length) / duration;
     ctx.save();
     ctx.setLineDash([4, 3]);

@@ -4,6 +4,7 @@
 // are the core's (speedCurve), so what you see is what the sampler uses; the knots are local
 // and every edit calls onChange(speed) at once (the page re-samples live).
 import { createLayeredCanvas, frameOf, drawAxes, strokeSeries, drawCursor, PLOT_COLORS } from './plotkit.js';
+import { layout as bufferLayout } from './layout.js';
 
 const HIT = 8; // px: knot hit radius
 const MIN_KNOTS = 2;
@@ -60,7 +61,7 @@ export function createSpeedEditor(root, { onChange }) {
   let interp = 'linear';
   let knots = [];
   let duration = 1;
-  let curve = new Float64Array(0); // t, v, v̇, s per row, from the core
+  let curve = new Float64Array(0); // bufferLayout.speed rows (t, v, v̇, s), from the core
   let selected = -1;
   let drag = null; // {index}
   let vMax = 1;
@@ -95,10 +96,11 @@ export function createSpeedEditor(root, { onChange }) {
     let m = Math.max(...knots.map((k) => k.v), 0);
     let s0 = 0;
     let s1 = 0;
-    for (let i = 0; i + 3 < curve.length; i += 4) {
-      m = Math.max(m, curve[i + 1]);
-      s0 = Math.min(s0, curve[i + 3]);
-      s1 = Math.max(s1, curve[i + 3]);
+    const L = bufferLayout.speed;
+    for (let i = 0; i + L.Stride <= curve.length; i += L.Stride) {
+      m = Math.max(m, curve[i + L.V]);
+      s0 = Math.min(s0, curve[i + L.S]);
+      s1 = Math.max(s1, curve[i + L.S]);
     }
     vMax = m > 0 ? m * 1.25 : 1;
     sMin = s0;
@@ -108,7 +110,8 @@ export function createSpeedEditor(root, { onChange }) {
   const plot = createLayeredCanvas(canvas, (ctx, w, h) => {
     layout(w, h);
     drawAxes(ctx, fv, { title: 'v(t): drag a knot · click to add · double-click or Delete removes' });
-    strokeSeries(ctx, fv, curve, 4, 0, 1, PLOT_COLORS.velocity, 2);
+    const L = bufferLayout.speed;
+    strokeSeries(ctx, fv, curve, L.Stride, L.T, L.V, PLOT_COLORS.velocity, 2);
     ctx.save();
     knots.forEach((k, i) => {
       const x = fv.px(k.t);
@@ -123,7 +126,16 @@ export function createSpeedEditor(root, { onChange }) {
     });
     ctx.restore();
     drawAxes(ctx, fs, { title: 's(t) = ∫₀ᵗ v dt' });
-    strokeSeries(ctx, fs, curve, 4, 0, 3, PLOT_COLORS.s, 1.5);
+    strokeSeries(
+      ctx,
+      fs,
+      curve,
+      bufferLayout.speed.Stride,
+      bufferLayout.speed.T,
+      bufferLayout.speed.S,
+      PLOT_COLORS.s,
+      1.5,
+    );
   });
   plot.overlay = (ctx) => {
     if (!fv) return;
@@ -171,7 +183,7 @@ export function createSpeedEditor(root, { onChange }) {
     plot.redraw();
   }
 
-  /** The core's speed curve (t, v, v̇, s rows) for the current profile. */
+  /** The core's speed curve (bufferLayout.speed rows: t, v, v̇, s) for the current profile. */
   function setCurve(data, d) {
     curve = data;
     duration = d;
@@ -295,7 +307,8 @@ export function createSpeedEditor(root, { onChange }) {
     if (!make) return;
     // Keep the distance travelled: the mean speed of the current profile.
     let s = 0;
-    if (curve.length >= 4) s = curve[curve.length - 1];
+    const L = bufferLayout.speed;
+    if (curve.length >= L.Stride) s = curve[curve.length - L.Stride + L.S];
     const m = s > 0 ? s / duration : 1;
     const p = make(duration, m);
     interp = p.interp;

@@ -130,8 +130,8 @@ export function createViews(canvas, labels) {
   window.addEventListener('resize', layout);
   layout();
 
-  /** Which view a client point is in, and its normalised device coordinates there:
-   * {view: 0 | 1, ndc: Vector2} or null. */
+  /** Which view (0 or 1) a client point is in, −1 for neither; writes its normalised device
+   * coordinates there into `ndc`. */
   function viewAt(clientX, clientY, ndc) {
     const box = canvas.getBoundingClientRect();
     const x = clientX - box.left;

@@ -1,45 +1,78 @@
 // The module Web Worker that owns the wasm core: the ONLY module importing the wasm package.
 // Messages in:  {id, type: 'compute', sceneJson, have: {meshKey, traceKey}}
-//               {id, type: 'bvh' | 'csv', sceneJson}
-// Messages out: {id, bundle} (typed arrays transferred) | {id, text} | {id, error}
-// A compute returns one bundle with everything the page draws, so playback needs no wasm call.
-import init, { Velocurve } from '../pkg/velocurve_wasm.js';
+//               {id, type: 'bvh' | 'csv', sceneJson, sequence?}   {id, type: 'layout'}
+// Messages out: {id, bundle} (typed arrays transferred) | {id, text} | {id, layout}
+//               | {id, error, field}
+// A compute is ONE core call, `solve`, then getters: the bundle carries everything the page
+// draws, so playback needs no wasm call. Meshes and components are sent only when their key
+// (computed by the core) differs from what the page already draws.
+import init, {
+  Velocurve,
+  Sequence,
+  SurfaceId,
+  Method,
+  FrameField,
+  ArmField,
+  SpeedField,
+  SingularField,
+} from '../pkg/velocurve_wasm.js';
 
 /** Points of the speed curve sent for the editor and plots. */
 const SPEED_POINTS = 401;
-/** Floats per frame in frameData (8 xyz triples, then σ, v, v̇, T, t, s, residual). */
-const FRAME_FLOATS = 31;
-/** Floats per frame in armPoses (shoulder, elbow, wrist, tip xyz; reached; distance). */
-const ARM_FLOATS = 14;
 
-const ready = init().then(() => new Velocurve());
+/** The buffer layouts, as the core defines them (plain numbers, for the page's modules). */
+const LAYOUT = {
+  frame: { ...FrameField },
+  arm: { ...ArmField },
+  speed: { ...SpeedField },
+  singular: { ...SingularField },
+};
+const METHOD_NAMES = {
+  [Method.Exact]: 'exact',
+  [Method.Taylor]: 'taylor',
+  [Method.TaylorProjected]: 'taylor-projected',
+};
 
-// The last meshes and trace, with the keys of the scene parts they depend on: a speed edit
-// re-samples without re-meshing, and the page is sent only what it does not already have.
-const cache = { meshKey: null, meshes: null, traceKey: null, trace: null };
+/** Calls into the core during the current compute, counted (sent with the bundle): one
+ * `solve`, `meshes` only when the mesh key changed, and getters of the results. */
+let calls = { solve: 0, meshes: 0, getters: 0 };
 
-const meshKeyOf = (s) => JSON.stringify([s.surfaces, s.params, s.bounds, s.resolution]);
-const traceKeyOf = (s) => JSON.stringify([s.surfaces, s.params, s.bounds, s.start]);
-
-function copyMeshes(meshes) {
-  return meshes.map((m) => ({
-    positions: m.positions.slice(),
-    normals: m.normals.slice(),
-    indices: m.indices.slice(),
-  }));
+/** `obj` with every method call and property read counted in `calls` (methods of the handle
+ * by name, everything read from a result as a getter). */
+function counted(obj, isHandle) {
+  return new Proxy(obj, {
+    get(target, key) {
+      const value = Reflect.get(target, key);
+      if (typeof value !== 'function') {
+        calls.getters++;
+        return value;
+      }
+      return (...args) => {
+        if (isHandle && key in calls) calls[key]++;
+        else calls.getters++;
+        const out = value.apply(target, args);
+        return out && typeof out === 'object' && typeof out.free === 'function' ? counted(out, false) : out;
+      };
+    },
+  });
 }
 
-function sequence(core, name) {
-  const col = name === 'velocity' ? (c) => core.velocityColumn(c) : (c) => core.linearColumn(c);
-  const positions = name === 'velocity' ? core.velocityPositions() : core.linearPositions();
+const ready = init().then(() => counted(new Velocurve(), true));
+
+/** The last solved scene's text and bundle, for exports of the scene on screen. */
+let last = { sceneJson: null, bundle: null };
+
+/** Solve `sceneJson` (one core call). Throws the core's Error (with .field) on bad input. */
+function solve(core, sceneJson) {
+  const bundle = core.solve(sceneJson);
+  last.bundle?.free();
+  last = { sceneJson, bundle };
+  return bundle;
+}
+
+function sequence(b, seq) {
+  const positions = b.positions(seq);
   const count = positions.length / 3;
-  // Every frame's data in one call (frameData for each frame, concatenated).
-  const frames = core.frameDataAll(name);
-  let arm = null;
-  if (typeof core.armPoses === 'function') {
-    arm = core.armPoses(name);
-    if (arm.length !== count * ARM_FLOATS) arm = null;
-  }
   // Chord length to the next sample: what the eye sees as the spacing of the markers.
   const chord = new Float64Array(Math.max(count - 1, 0));
   for (let n = 0; n + 1 < count; n++) {
@@ -50,81 +83,70 @@ function sequence(core, name) {
       positions[i + 5] - positions[i + 2],
     );
   }
+  const frames = b.frames(seq);
+  // Per-frame columns the plots read, taken from the frame records.
+  const column = (offset) => {
+    const out = new Float64Array(count);
+    for (let n = 0; n < count; n++) out[n] = frames[n * FrameField.Stride + offset];
+    return out;
+  };
   return {
     positions,
-    t: col('t'),
-    s: col('s'),
-    v: col('v'),
-    vdot: name === 'velocity' ? col('vdot') : null,
-    residual: col('residual'),
+    t: column(FrameField.Time),
+    s: column(FrameField.S),
+    v: column(FrameField.V),
+    vdot: seq === Sequence.Velocity ? column(FrameField.Vdot) : null,
+    residual: column(FrameField.Residual),
     frames,
-    arm,
+    arm: b.arm(seq),
     chord,
   };
 }
 
 function compute(core, { sceneJson, have }) {
-  core.setScene(sceneJson);
-  const sceneText = core.sceneJson();
-  const scene = JSON.parse(sceneText);
-
-  const meshKey = meshKeyOf(scene);
+  calls = { solve: 0, meshes: 0, getters: 0 };
+  const b = solve(core, sceneJson);
+  const meshKey = b.meshKey;
   let meshes = null;
   if (have?.meshKey !== meshKey) {
-    if (cache.meshKey !== meshKey) {
-      cache.meshes = [0, 1].map((i) => {
-        core.meshSurface(i, scene.resolution);
-        return { positions: core.meshPositions(), normals: core.meshNormals(), indices: core.meshIndices() };
-      });
-      cache.meshKey = meshKey;
-    }
-    meshes = copyMeshes(cache.meshes);
+    const m = core.meshes();
+    meshes = [SurfaceId.G, SurfaceId.Q].map((w) => ({
+      positions: m.positions(w),
+      normals: m.normals(w),
+      indices: m.indices(w),
+    }));
+    m.free();
   }
-
-  const traceKey = traceKeyOf(scene);
+  const traceKey = b.traceKey;
   let trace = null;
   if (have?.traceKey !== traceKey) {
-    if (cache.traceKey !== traceKey) {
-      const n = core.traceCurve();
-      const components = [];
-      const closed = [];
-      for (let i = 0; i < n; i++) {
-        components.push(core.componentPoints(i));
-        closed.push(core.componentClosed(i));
-      }
-      cache.trace = { components, closed, active: core.activeComponent() };
-      cache.traceKey = traceKey;
-    }
-    const t = cache.trace;
-    trace = { components: t.components.map((c) => c.slice()), closed: t.closed.slice(), active: t.active };
+    const points = b.componentPoints();
+    const starts = b.componentStarts();
+    const closed = b.componentClosed();
+    const components = [];
+    for (let i = 0; i + 1 < starts.length; i++)
+      components.push(points.slice(3 * starts[i], 3 * starts[i + 1]));
+    trace = { components, closed: Array.from(closed, (c) => c === 1), active: 0 };
   }
-
-  let arm = null;
-  if (typeof core.armJson === 'function') {
-    try {
-      arm = JSON.parse(core.armJson());
-    } catch {
-      arm = null;
-    }
-  }
-
   return {
-    scene,
-    sceneText,
-    count: core.sampleCount(),
-    length: core.length(),
-    method: core.method(),
+    scene: b.scene(),
+    count: b.count,
+    length: b.length,
+    method: METHOD_NAMES[b.method],
     meshKey,
     meshes,
     traceKey,
     trace,
-    velocity: sequence(core, 'velocity'),
-    linear: sequence(core, 'linear'),
-    speed: core.speedCurve(SPEED_POINTS),
-    errors: core.errors(),
-    singular: core.singularPoints(),
-    arm,
-    hasBvh: typeof core.bvh === 'function',
+    velocity: sequence(b, Sequence.Velocity),
+    linear: sequence(b, Sequence.Linear),
+    exact: b.method === Method.Exact ? null : b.exactPositions(),
+    speed: b.speedCurve(SPEED_POINTS),
+    errors: new Float64Array([b.maxResidual, b.maxPositionError, b.maxTimingError]),
+    singular: b.singularPoints(),
+    arm: b.armConfig(),
+    stats: Array.from(b.stats()),
+    hasBvh: true,
+    calls,
   };
 }
 
@@ -136,22 +158,9 @@ function transferables(value, out = new Set()) {
   return out;
 }
 
-/** The samples of both sequences as CSV: sequence,n,t,s,v,x,y,z,residual. */
-function csv(core) {
-  const rows = ['sequence,n,t,s,v,x,y,z,residual'];
-  for (const name of ['linear', 'velocity']) {
-    const col = name === 'velocity' ? (c) => core.velocityColumn(c) : (c) => core.linearColumn(c);
-    const p = name === 'velocity' ? core.velocityPositions() : core.linearPositions();
-    const [t, s, v, r] = ['t', 's', 'v', 'residual'].map(col);
-    for (let n = 0; n < t.length; n++) {
-      rows.push([name, n, t[n], s[n], v[n], p[3 * n], p[3 * n + 1], p[3 * n + 2], r[n]].join(','));
-    }
-  }
-  return rows.join('\n') + '\n';
-}
-
-function load(core, sceneJson) {
-  if (core.sceneJson() !== sceneJson) core.setScene(sceneJson);
+/** The bundle of `sceneJson`: the last one when it is the scene on screen. */
+function bundleOf(core, sceneJson) {
+  return last.sceneJson === sceneJson && last.bundle ? last.bundle : solve(core, sceneJson);
 }
 
 self.onmessage = async ({ data: msg }) => {
@@ -160,17 +169,17 @@ self.onmessage = async ({ data: msg }) => {
     if (msg.type === 'compute') {
       const bundle = compute(core, msg);
       self.postMessage({ id: msg.id, bundle }, [...transferables(bundle)]);
+    } else if (msg.type === 'layout') {
+      self.postMessage({ id: msg.id, layout: LAYOUT });
     } else if (msg.type === 'bvh') {
-      if (typeof core.bvh !== 'function') throw new Error('this build of the core has no bvh()');
-      load(core, msg.sceneJson);
-      self.postMessage({ id: msg.id, text: core.bvh(msg.sequence ?? 'velocity') });
+      const seq = msg.sequence === 'linear' ? Sequence.Linear : Sequence.Velocity;
+      self.postMessage({ id: msg.id, text: bundleOf(core, msg.sceneJson).bvh(seq) });
     } else if (msg.type === 'csv') {
-      load(core, msg.sceneJson);
-      self.postMessage({ id: msg.id, text: csv(core) });
+      self.postMessage({ id: msg.id, text: bundleOf(core, msg.sceneJson).csv() });
     } else {
       throw new Error(`unknown message type '${msg.type}'`);
     }
   } catch (e) {
-    self.postMessage({ id: msg.id, error: e?.message ?? String(e) });
+    self.postMessage({ id: msg.id, error: e?.message ?? String(e), field: e?.field ?? null });
   }
 };
