@@ -27,6 +27,7 @@
 //! back there; rotate it in the viewer (or use Blender's import axis options).
 
 use crate::ik::{ArmConfig, ArmPose, EULER_CHANNELS};
+use crate::Error;
 use glam::{DQuat, DVec3};
 
 /// A parsed BVH file.
@@ -95,8 +96,9 @@ pub fn write(cfg: &ArmConfig, poses: &[ArmPose], fps: f64) -> String {
     out.join("\n")
 }
 
-/// Read a BVH file with one ROOT. Errors are one line: `line N: …`.
-pub fn parse(text: &str) -> Result<Bvh, String> {
+/// Read a BVH file with one ROOT. Errors are one line, `line N: …`, about no scene field
+/// ([`Error::new`]).
+pub fn parse(text: &str) -> Result<Bvh, Error> {
     let mut p = Parser {
         toks: text
             .lines()
@@ -115,26 +117,28 @@ pub fn parse(text: &str) -> Result<Bvh, String> {
         let (ln, t) = p.next("OFFSET, CHANNELS, JOINT, End Site or }")?;
         match t {
             "OFFSET" if has_offset[top] => {
-                return Err(format!("line {ln}: second OFFSET in joint '{}'", joints[top].name))
+                return Err(Error::new(format!("line {ln}: second OFFSET in joint '{}'", joints[top].name)))
             }
             "OFFSET" => {
                 joints[top].offset = p.vec3()?;
                 has_offset[top] = true;
             }
             "CHANNELS" if !joints[top].channels.is_empty() => {
-                return Err(format!("line {ln}: second CHANNELS in joint '{}'", joints[top].name))
+                return Err(Error::new(format!("line {ln}: second CHANNELS in joint '{}'", joints[top].name)))
             }
             "CHANNELS" => {
                 let (ln, n) = p.count()?;
                 if n > 6 {
-                    return Err(format!("line {ln}: at most 6 channels per joint, got {n}"));
+                    return Err(Error::new(format!("line {ln}: at most 6 channels per joint, got {n}")));
                 }
                 for _ in 0..n {
                     let (ln, c) = p.next("a channel name")?;
                     let canon = CHANNELS.iter().find(|k| k.eq_ignore_ascii_case(c));
-                    joints[top]
-                        .channels
-                        .push(canon.ok_or_else(|| format!("line {ln}: unknown channel '{c}'"))?.to_string());
+                    joints[top].channels.push(
+                        canon
+                            .ok_or_else(|| Error::new(format!("line {ln}: unknown channel '{c}'")))?
+                            .to_string(),
+                    );
                 }
             }
             "JOINT" => {
@@ -149,22 +153,30 @@ pub fn parse(text: &str) -> Result<Bvh, String> {
                 let o = p.vec3()?;
                 p.expect("}")?;
                 if joints[top].end_site.replace(o).is_some() {
-                    return Err(format!("line {ln}: second End Site in joint '{}'", joints[top].name));
+                    return Err(Error::new(format!(
+                        "line {ln}: second End Site in joint '{}'",
+                        joints[top].name
+                    )));
                 }
             }
             "}" if !has_offset[top] => {
-                return Err(format!("line {ln}: joint '{}' has no OFFSET", joints[top].name))
+                return Err(Error::new(format!("line {ln}: joint '{}' has no OFFSET", joints[top].name)))
             }
             "}" => {
                 stack.pop();
             }
-            _ => return Err(format!("line {ln}: unexpected '{t}' in joint '{}'", joints[top].name)),
+            _ => {
+                return Err(Error::new(format!(
+                    "line {ln}: unexpected '{t}' in joint '{}'",
+                    joints[top].name
+                )))
+            }
         }
     }
     match p.next("MOTION")? {
         (_, "MOTION") => {}
-        (ln, "ROOT") => return Err(format!("line {ln}: only one ROOT is supported")),
-        (ln, t) => return Err(format!("line {ln}: expected 'MOTION', got '{t}'")),
+        (ln, "ROOT") => return Err(Error::new(format!("line {ln}: only one ROOT is supported"))),
+        (ln, t) => return Err(Error::new(format!("line {ln}: expected 'MOTION', got '{t}'"))),
     }
     p.expect("Frames:")?;
     let (_, n) = p.count()?;
@@ -173,40 +185,44 @@ pub fn parse(text: &str) -> Result<Bvh, String> {
     let (time_line, t) = p.next("the frame time")?;
     let frame_time = match t.parse::<f64>() {
         Ok(x) if x.is_finite() && x > 0.0 => x,
-        _ => return Err(format!("line {time_line}: Frame Time must be a positive number, got '{t}'")),
+        _ => {
+            return Err(Error::new(format!(
+                "line {time_line}: Frame Time must be a positive number, got '{t}'"
+            )))
+        }
     };
     let width: usize = joints.iter().map(|j| j.channels.len()).sum();
     let mut frames: Vec<Vec<f64>> = Vec::new();
     let rest = &p.toks[p.at..];
     if width == 0 {
         if let Some((ln, t)) = rest.first() {
-            return Err(format!("line {ln}: no channels, yet a value '{t}'"));
+            return Err(Error::new(format!("line {ln}: no channels, yet a value '{t}'")));
         }
         if n > p.last_line - time_line {
-            return Err(format!(
+            return Err(Error::new(format!(
                 "line {}: expected {n} frames, got {}",
                 p.last_line,
                 p.last_line - time_line
-            ));
+            )));
         }
         frames.resize(n, Vec::new());
     }
     for row in rest.chunk_by(|a, b| a.0 == b.0) {
         let ln = row[0].0;
         if frames.len() == n {
-            return Err(format!("line {ln}: more frame lines than 'Frames: {n}'"));
+            return Err(Error::new(format!("line {ln}: more frame lines than 'Frames: {n}'")));
         }
         if row.len() != width {
-            return Err(format!("line {ln}: expected {width} values, got {}", row.len()));
+            return Err(Error::new(format!("line {ln}: expected {width} values, got {}", row.len())));
         }
         let vals = row.iter().map(|(_, t)| match t.parse::<f64>() {
             Ok(x) if x.is_finite() => Ok(x),
-            _ => Err(format!("line {ln}: '{t}' is not a finite number")),
+            _ => Err(Error::new(format!("line {ln}: '{t}' is not a finite number"))),
         });
         frames.push(vals.collect::<Result<_, _>>()?);
     }
     if frames.len() < n {
-        return Err(format!("line {}: expected {n} frames, got {}", p.last_line, frames.len()));
+        return Err(Error::new(format!("line {}: expected {n} frames, got {}", p.last_line, frames.len())));
     }
     Ok(Bvh { joints, frame_time, frames })
 }
@@ -252,20 +268,22 @@ struct Parser<'a> {
 }
 
 impl<'a> Parser<'a> {
-    fn next(&mut self, what: &str) -> Result<(usize, &'a str), String> {
+    fn next(&mut self, what: &str) -> Result<(usize, &'a str), Error> {
         let t = self.toks.get(self.at).copied();
         self.at += 1;
-        t.ok_or_else(|| format!("line {}: unexpected end of file, expected {what}", self.last_line))
+        t.ok_or_else(|| {
+            Error::new(format!("line {}: unexpected end of file, expected {what}", self.last_line))
+        })
     }
 
-    fn expect(&mut self, word: &str) -> Result<(), String> {
+    fn expect(&mut self, word: &str) -> Result<(), Error> {
         match self.next(&format!("'{word}'"))? {
             (_, t) if t == word => Ok(()),
-            (ln, t) => Err(format!("line {ln}: expected '{word}', got '{t}'")),
+            (ln, t) => Err(Error::new(format!("line {ln}: expected '{word}', got '{t}'"))),
         }
     }
 
-    fn vec3(&mut self) -> Result<DVec3, String> {
+    fn vec3(&mut self) -> Result<DVec3, Error> {
         let mut v = [0.0; 3];
         for x in &mut v {
             let (ln, t) = self.next("a number")?;
@@ -273,21 +291,21 @@ impl<'a> Parser<'a> {
                 .parse()
                 .ok()
                 .filter(|x: &f64| x.is_finite())
-                .ok_or_else(|| format!("line {ln}: '{t}' is not a finite number"))?;
+                .ok_or_else(|| Error::new(format!("line {ln}: '{t}' is not a finite number")))?;
         }
         Ok(DVec3::from(v))
     }
 
-    fn count(&mut self) -> Result<(usize, usize), String> {
+    fn count(&mut self) -> Result<(usize, usize), Error> {
         let (ln, t) = self.next("a count")?;
-        t.parse().map(|n| (ln, n)).map_err(|_| format!("line {ln}: expected a count, got '{t}'"))
+        t.parse().map(|n| (ln, n)).map_err(|_| Error::new(format!("line {ln}: expected a count, got '{t}'")))
     }
 
     /// A joint's name and opening brace.
-    fn joint(&mut self, parent: Option<usize>) -> Result<BvhJoint, String> {
+    fn joint(&mut self, parent: Option<usize>) -> Result<BvhJoint, Error> {
         let (ln, name) = self.next("a joint name")?;
         if name == "{" {
-            return Err(format!("line {ln}: joint without a name"));
+            return Err(Error::new(format!("line {ln}: joint without a name")));
         }
         self.expect("{")?;
         Ok(BvhJoint {
@@ -466,10 +484,12 @@ mod tests {
             (String::new(), "line 1: unexpected end of file, expected 'HIERARCHY'"),
         ];
         for (text, want) in cases {
-            assert_eq!(parse(&text).unwrap_err(), want);
+            let e = parse(&text).unwrap_err();
+            assert_eq!(e.field(), None);
+            assert_eq!(e.to_string(), want);
         }
         let no_offset = "HIERARCHY\nROOT r\n{\n}\nMOTION\nFrames: 0\nFrame Time: 1\n";
-        assert_eq!(parse(no_offset).unwrap_err(), "line 4: joint 'r' has no OFFSET");
+        assert_eq!(parse(no_offset).unwrap_err().to_string(), "line 4: joint 'r' has no OFFSET");
         // Mutations of a valid file never panic and always give a one-line `line N:` error.
         let mut seed = 0x1234_5678_u64;
         let toks: Vec<&str> = good.split(' ').collect();
@@ -482,6 +502,7 @@ mod tests {
                 .concat()
                 .join(" ");
             if let Err(e) = parse(&text) {
+                let e = e.to_string();
                 assert!(e.starts_with("line ") && !e.contains('\n'), "{e}");
             }
             let cut = (seed >> 7) as usize % good.len();

@@ -32,6 +32,8 @@
 //! * A single knot is a constant speed. Negative speeds are allowed.
 //! * Evaluation never allocates and never panics; a NaN time gives NaN.
 
+use crate::Error;
+
 /// The largest number of knots a [`SpeedProfile`] accepts.
 pub const MAX_KNOTS: usize = 1000;
 
@@ -187,13 +189,22 @@ fn knot_tangents(interp: Interp, k: &[Knot], i: usize) -> (f64, f64) {
 
 impl SpeedProfile {
     /// Build a profile. Knot times must be strictly increasing and every t, v, T, C, B finite;
-    /// there must be between 1 and [`MAX_KNOTS`] knots. Errors are one-line messages.
-    pub fn new(interp: Interp, knots: Vec<Knot>) -> Result<SpeedProfile, String> {
+    /// there must be between 1 and [`MAX_KNOTS`] knots.
+    ///
+    /// Errors carry the scene-file field they concern: `speed.knots` for the knot count,
+    /// `speed.knots[i]` for a problem with knot i (a non-finite value; a time not after the
+    /// previous knot's, where i is the later knot). Their messages stand on their own, naming the
+    /// knots (`knot 2: t is not finite (NaN)`, `knot times must be strictly increasing: knot 2 has
+    /// t = 0.7 after knot 1 with t = 0.9`), as the profile is also built outside scene files.
+    pub fn new(interp: Interp, knots: Vec<Knot>) -> Result<SpeedProfile, Error> {
         if knots.is_empty() {
-            return Err("needs at least one knot".to_string());
+            return Err(Error::at("speed.knots", "needs at least one knot"));
         }
         if knots.len() > MAX_KNOTS {
-            return Err(format!("too many knots: {} (the limit is {MAX_KNOTS})", knots.len()));
+            return Err(Error::at(
+                "speed.knots",
+                format!("too many knots: {} (the limit is {MAX_KNOTS})", knots.len()),
+            ));
         }
         for (i, k) in knots.iter().enumerate() {
             let values = [
@@ -204,16 +215,22 @@ impl SpeedProfile {
                 ("bias", k.bias),
             ];
             if let Some((name, x)) = values.iter().find(|(_, x)| !x.is_finite()) {
-                return Err(format!("knot {i}: {name} is not finite ({x})"));
+                return Err(Error::at(
+                    &format!("speed.knots[{i}]"),
+                    format!("knot {i}: {name} is not finite ({x})"),
+                ));
             }
         }
         for (i, w) in knots.windows(2).enumerate() {
             if w[1].t <= w[0].t {
-                return Err(format!(
-                    "knot times must be strictly increasing: knot {} has t = {} after knot {i} with t = {}",
-                    i + 1,
-                    w[1].t,
-                    w[0].t
+                return Err(Error::at(
+                    &format!("speed.knots[{}]", i + 1),
+                    format!(
+                        "knot times must be strictly increasing: knot {} has t = {} after knot {i} with t = {}",
+                        i + 1,
+                        w[1].t,
+                        w[0].t
+                    ),
                 ));
             }
         }
@@ -523,7 +540,9 @@ mod tests {
 
     #[test]
     fn error_messages() {
-        let err = |knots: Vec<Knot>| SpeedProfile::new(Interp::KochanekBartels, knots).unwrap_err();
+        let err = |knots: Vec<Knot>| {
+            SpeedProfile::new(Interp::KochanekBartels, knots).unwrap_err().message().to_string()
+        };
         assert_eq!(err(vec![]), "needs at least one knot");
         let many = (0..=MAX_KNOTS).map(|i| Knot::new(i as f64, 1.0)).collect();
         assert_eq!(err(many), "too many knots: 1001 (the limit is 1000)");
@@ -547,5 +566,18 @@ mod tests {
             bad(|k| k.t = 0.7),
             "knot times must be strictly increasing: knot 2 has t = 0.7 after knot 1 with t = 0.9"
         );
+        // The field: the knot list, or the one knot at fault.
+        let field = |knots: Vec<Knot>| {
+            SpeedProfile::new(Interp::Linear, knots).unwrap_err().field().map(String::from)
+        };
+        assert_eq!(field(vec![]).as_deref(), Some("speed.knots"));
+        let mut ks = knots_a();
+        ks[3].v = f64::NAN;
+        assert_eq!(field(ks).as_deref(), Some("speed.knots[3]"));
+        let mut ks = knots_a();
+        ks[2].t = 0.7;
+        let e = SpeedProfile::new(Interp::Linear, ks).unwrap_err();
+        assert_eq!(e.field(), Some("speed.knots[2]"));
+        assert!(e.to_string().starts_with("speed.knots[2]: knot times must be strictly increasing"));
     }
 }

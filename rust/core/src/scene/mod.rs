@@ -14,18 +14,52 @@
 //! (mesh cells per axis) 48, `bounds` the cube [−h, h]³ with h = 1.5·max(1, |start|∞), and `arm`
 //! placed automatically (see [`crate::ik::ArmConfig::auto`]). Any other key is an error naming
 //! it, so typos are caught. Every error is one line that starts with the field's path.
+//!
+//! # Keys
+//! | key | value |
+//! |---|---|
+//! | `version` | 1 |
+//! | `surfaces` | `{"g": expr, "q": expr}`: the curve g = q = 0 (eq. 1), each at most [`crate::expr::MAX_EXPR_LEN`] characters |
+//! | `params` | `{name: number}`, at most [`MAX_PARAMS`]; a name is a letter then letters, digits or `_`, not `x`, `y`, `z`, `pi`, `e` or a function |
+//! | `start` | `[x, y, z]`, near the curve |
+//! | `reverse` | `true` to travel against k of eq. (3) instead of along it |
+//! | `speed` | `{"interp": "linear" \| "catmull-rom" \| "kochanek-bartels", "knots": [[t, v], …]}` (eq. 6; Kochanek–Bartels knots may be `[t, v, tension, continuity, bias]`), 1 to [`crate::speed::MAX_KNOTS`] knots, times strictly increasing |
+//! | `fps` | in (0, 1000] |
+//! | `duration` | seconds, > 0; duration·fps at most [`MAX_FRAMES`] frames |
+//! | `method` | `"exact"`, `"taylor"` or `"taylor-projected"` |
+//! | `bounds` | `[[xmin, ymin, zmin], [xmax, ymax, zmax]]`, each min < max, at most 1e6 across |
+//! | `resolution` | an integer from 2 to [`crate::mesh::MAX_RESOLUTION`] |
+//! | `arm` | the arm (section 2.4 of the paper), see [`ArmConfig::from_json`]: `base`, `lengths` (required), `pole`, `pole_is_point`, `hand`, `hand_dir`, `limits` `{elbow, shoulder_cone, wrist_cone}`, `soft`, `rest_dir` |
+//!
+//! # Errors
+//! Every error is a [`crate::Error`] whose [`field`](crate::Error::field) is the path of the
+//! offending value (`fps`, `speed.knots[1]`, `surfaces.g`, `arm.limits.elbow`; `scene` for the
+//! text as a whole), and which displays as `field: message`. Errors found while sampling
+//! (`start point …`, `frame n: …`) have no field.
+//!
+//! # Files
+//! `mod.rs`: [`Scene`], the top-level keys and the scene's methods; `fields.rs`: the JSON helpers
+//! shared by the whole parser; `speed.rs`: `speed`; `arm.rs`: `arm`
+//! ([`ArmConfig::from_json`], [`ArmConfig::to_json`]).
+
+mod arm;
+mod fields;
+mod speed;
+#[cfg(test)]
+mod tests;
 
 use crate::curve::Curve;
-use crate::expr::MAX_EXPR_LEN;
 use crate::ik::{solve_sequence, ArmConfig, ArmPose, Target};
 use crate::mesh::MAX_RESOLUTION;
 use crate::sampler::Sample;
 use crate::sampler::{compare, sample, Method, MethodErrors, SampleSpec, Sampling, Timing};
-use crate::speed::{Interp, Knot, SpeedProfile, MAX_KNOTS};
+use crate::speed::{Interp, SpeedProfile};
 use crate::surface::Surface;
 use crate::Error;
+use fields::{check_keys, expr_text, number, object, short, type_name, vec3};
 use glam::DVec3;
 use serde_json::{json, Map, Value};
+use speed::parse_speed;
 
 /// Largest scene text accepted, in bytes.
 pub const MAX_SCENE_BYTES: usize = 1 << 20;
@@ -61,95 +95,6 @@ pub struct ArmSequences {
     pub config: ArmConfig,
     pub velocity: Vec<ArmPose>,
     pub linear: Vec<ArmPose>,
-}
-
-fn type_name(v: &Value) -> &'static str {
-    match v {
-        Value::Null => "null",
-        Value::Bool(_) => "a boolean",
-        Value::Number(_) => "a number",
-        Value::String(_) => "a string",
-        Value::Array(_) => "an array",
-        Value::Object(_) => "an object",
-    }
-}
-
-fn short(v: &Value) -> String {
-    let s = v.to_string();
-    if s.chars().count() > 40 {
-        format!("{}…", s.chars().take(40).collect::<String>())
-    } else {
-        s
-    }
-}
-
-fn number(v: &Value, field: &str) -> Result<f64, Error> {
-    match v.as_f64() {
-        Some(x) if x.is_finite() => Ok(x),
-        _ => Err(Error::at(field, format!("expected a number, got {}", short(v)))),
-    }
-}
-
-fn vec3(v: &Value, field: &str) -> Result<DVec3, Error> {
-    let a = v.as_array().filter(|a| a.len() == 3);
-    let Some(a) = a else {
-        return Err(Error::at(field, format!("expected [x, y, z], got {}", short(v))));
-    };
-    Ok(DVec3::new(number(&a[0], field)?, number(&a[1], field)?, number(&a[2], field)?))
-}
-
-fn object<'a>(v: &'a Value, field: &str) -> Result<&'a Map<String, Value>, Error> {
-    v.as_object().ok_or_else(|| Error::at(field, format!("expected an object, got {}", type_name(v))))
-}
-
-fn check_keys(m: &Map<String, Value>, field: &str, allowed: &[&str]) -> Result<(), Error> {
-    for k in m.keys() {
-        if !allowed.contains(&k.as_str()) {
-            let mut msg = format!("unknown key '{}'", k.chars().take(40).collect::<String>());
-            if let Some(best) = allowed.iter().find(|a| close(a, k)) {
-                msg += &format!(" (did you mean '{best}'?)");
-            }
-            return Err(Error::at(field, msg));
-        }
-    }
-    Ok(())
-}
-
-/// Edit distance ≤ 2 between short keys, for "did you mean" hints.
-fn close(a: &str, b: &str) -> bool {
-    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
-    if a.len().abs_diff(b.len()) > 2 || b.len() > 40 {
-        return false;
-    }
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for i in 1..=a.len() {
-        let mut cur = vec![i; b.len() + 1];
-        for j in 1..=b.len() {
-            let sub = prev[j - 1] + usize::from(a[i - 1] != b[j - 1]);
-            cur[j] = sub.min(prev[j] + 1).min(cur[j - 1] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()] <= 2
-}
-
-fn expr_text(v: Option<&Value>, field: &str) -> Result<String, Error> {
-    match v {
-        None => Err(Error::at(field, "missing (an expression in x, y, z is required)")),
-        Some(Value::String(s)) => {
-            if s.chars().count() > MAX_EXPR_LEN {
-                return Err(Error::at(
-                    field,
-                    format!(
-                        "expression is {} characters long, the limit is {MAX_EXPR_LEN}",
-                        s.chars().count()
-                    ),
-                ));
-            }
-            Ok(s.clone())
-        }
-        Some(v) => Err(Error::at(field, format!("expected a string, got {}", type_name(v)))),
-    }
 }
 
 impl Scene {
@@ -315,7 +260,7 @@ impl Scene {
         };
         let arm = match m.get("arm") {
             None => None,
-            Some(v) => Some(ArmConfig::from_json(v).map_err(Error::new)?),
+            Some(v) => Some(ArmConfig::from_json(v)?),
         };
         let scene =
             Scene { g, q, params, start, reverse, speed, fps, duration, method, bounds, resolution, arm };
@@ -432,154 +377,5 @@ impl Scene {
             method,
             max_step: self.max_step(),
         })
-    }
-}
-
-fn parse_speed(v: &Value) -> Result<SpeedProfile, Error> {
-    let m = object(v, "speed")?;
-    check_keys(m, "speed", &["interp", "knots"])?;
-    let interp = match m.get("interp") {
-        None => Interp::Linear,
-        Some(Value::String(s)) => Interp::parse(s).ok_or_else(|| {
-            Error::at(
-                "speed.interp",
-                format!("unknown interp '{s}' (use linear, catmull-rom or kochanek-bartels)"),
-            )
-        })?,
-        Some(v) => return Err(Error::at("speed.interp", format!("expected a string, got {}", type_name(v)))),
-    };
-    let kv = m.get("knots").ok_or_else(|| Error::at("speed.knots", "missing"))?;
-    let ka = kv.as_array().ok_or_else(|| {
-        Error::at("speed.knots", format!("expected an array of [t, v], got {}", type_name(kv)))
-    })?;
-    if ka.len() > MAX_KNOTS {
-        return Err(Error::at("speed.knots", format!("{} knots, the limit is {MAX_KNOTS}", ka.len())));
-    }
-    let mut knots = Vec::with_capacity(ka.len());
-    for (i, k) in ka.iter().enumerate() {
-        let field = format!("speed.knots[{i}]");
-        let arr =
-            k.as_array().ok_or_else(|| Error::at(&field, format!("expected [t, v], got {}", short(k))))?;
-        let want = if interp == Interp::KochanekBartels { "2 or 5" } else { "2" };
-        let ok_len = arr.len() == 2 || (interp == Interp::KochanekBartels && arr.len() == 5);
-        if !ok_len {
-            let form = if interp == Interp::KochanekBartels {
-                "[t, v] or [t, v, tension, continuity, bias]"
-            } else {
-                "[t, v]"
-            };
-            return Err(Error::at(&field, format!("expected {want} numbers {form}, got {}", short(k))));
-        }
-        let nums: Vec<f64> = arr.iter().map(|x| number(x, &field)).collect::<Result<_, _>>()?;
-        let mut knot = Knot::new(nums[0], nums[1]);
-        if nums.len() == 5 {
-            knot.tension = nums[2];
-            knot.continuity = nums[3];
-            knot.bias = nums[4];
-        }
-        knots.push(knot);
-    }
-    SpeedProfile::new(interp, knots).map_err(|e| Error::at("speed.knots", e))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    const EXAMPLE: &str = r#"{"version": 1,
- "surfaces": {"g": "x^2 + y^2 + z^2 - r^2", "q": "z - 0.6"},
- "params": {"r": 1},
- "start": [0.8, 0, 0.6], "reverse": false,
- "speed": {"interp": "linear", "knots": [[0, 0.5], [2, 1.5]]},
- "fps": 24, "duration": 2, "method": "exact",
- "bounds": [[-1.5, -1.5, -1.5], [1.5, 1.5, 1.5]]}"#;
-
-    #[test]
-    fn example_parses_and_round_trips() {
-        let s = Scene::from_json_str(EXAMPLE).unwrap();
-        assert_eq!(s.fps, 24.0);
-        assert_eq!(s.params, vec![("r".to_string(), 1.0)]);
-        let again = Scene::from_value(&s.to_json()).unwrap();
-        assert_eq!(s, again);
-    }
-
-    #[test]
-    fn defaults() {
-        let s = Scene::from_json_str(
-            r#"{"surfaces": {"g": "x^2+y^2+z^2-1", "q": "z-0.6"}, "start": [0.8, 0, 0.6],
-                "speed": {"knots": [[0, 1], [3, 1]]}}"#,
-        )
-        .unwrap();
-        assert_eq!((s.fps, s.duration, s.method, s.resolution), (24.0, 3.0, Method::Exact, 48));
-        assert_eq!(s.bounds, [DVec3::splat(-1.5), DVec3::splat(1.5)]);
-        assert!(!s.reverse);
-    }
-
-    fn err(text: &str) -> String {
-        Scene::from_json_str(text).unwrap_err().to_string()
-    }
-
-    #[test]
-    fn errors_name_the_field() {
-        let base = |extra: &str| {
-            format!(
-                r#"{{"surfaces": {{"g": "x^2+y^2+z^2-1", "q": "z-0.6"}}, "start": [0.8, 0, 0.6],
-                "speed": {{"knots": [[0, 1], [3, 1]]}}{extra}}}"#
-            )
-        };
-        assert_eq!(err(&base(r#", "fsp": 24"#)), "scene: unknown key 'fsp' (did you mean 'fps'?)");
-        assert_eq!(err(&base(r#", "fps": -1"#)), "fps: must be in (0, 1000], got -1");
-        assert_eq!(
-            err(&base(r#", "method": "rk4""#)),
-            "method: unknown method 'rk4' (use exact, taylor or taylor-projected)"
-        );
-        assert_eq!(
-            err(&base(r#", "duration": 2000, "fps": 100"#)),
-            "duration: 2000 s at 100 fps is 200000 frames, the limit is 100000"
-        );
-        assert_eq!(
-            err(&base(r#", "resolution": 300"#)),
-            "resolution: must be an integer from 2 to 256, got 300"
-        );
-        assert_eq!(
-            err(&base(r#", "params": {"x": 1}"#)),
-            "params.x: 'x' is reserved and cannot be a parameter"
-        );
-        assert_eq!(
-            err(&base(r#", "bounds": [[0,0,0],[1,-1,1]]"#)),
-            "bounds: each minimum must be less than its maximum"
-        );
-        assert_eq!(
-            err(
-                r#"{"surfaces": {"g": "x+sinn(x)", "q": "z"}, "start": [0,0,0], "speed": {"knots": [[0,1],[1,1]]}}"#
-            ),
-            "surfaces.g: unknown function 'sinn' at column 3"
-        );
-        assert_eq!(
-            err(
-                r#"{"surfaces": {"g": "x", "q": "sin(x + (y)"}, "start": [0,0,0], "speed": {"knots": [[0,1],[1,1]]}}"#
-            ),
-            "surfaces.q: expected ')' at column 12"
-        );
-        assert_eq!(
-            err(
-                r#"{"surfaces": {"g": "x + w", "q": "z"}, "start": [0,0,0], "speed": {"knots": [[0,1],[1,1]]}}"#
-            ),
-            "surfaces.g: unknown variable 'w' (declare it under \"params\")"
-        );
-        assert_eq!(
-            err(r#"{"surfaces": {"g": "x", "q": "z"}, "speed": {"knots": [[0,1]]}}"#),
-            "start: missing"
-        );
-        assert_eq!(
-            err(r#"{"surfaces": {"g": "x", "q": "z"}, "start": [0, 0], "speed": {"knots": [[0,1],[1,1]]}}"#),
-            "start: expected [x, y, z], got [0,0]"
-        );
-        assert_eq!(
-            err(r#"{"surfaces": {"g": "x", "q": "z"}, "start": [0,0,0], "speed": {"knots": [[0,1],[1]]}}"#),
-            "speed.knots[1]: expected 2 numbers [t, v], got [1]"
-        );
-        assert!(err("{").starts_with("scene: invalid JSON: "));
-        assert_eq!(err("[]"), "scene: expected an object, got an array");
     }
 }
