@@ -63,8 +63,23 @@ function sh(cmd, args, opts = {}) {
 // ------------------------------------------------------------------ 1. native
 
 function native() {
-  log('native: cargo run --release -p velocurve-cli --features bench --example bench -- --json' + (SMOKE ? ' --smoke' : ''));
-  const args = ['run', '--release', '--quiet', '-p', 'velocurve-cli', '--features', 'bench', '--example', 'bench', '--', '--json'];
+  log(
+    'native: cargo run --release -p velocurve-cli --features bench --example bench -- --json' +
+      (SMOKE ? ' --smoke' : ''),
+  );
+  const args = [
+    'run',
+    '--release',
+    '--quiet',
+    '-p',
+    'velocurve-cli',
+    '--features',
+    'bench',
+    '--example',
+    'bench',
+    '--',
+    '--json',
+  ];
   if (SMOKE) args.push('--smoke');
   if (ONLY) args.push('--kernel', ONLY.join(','));
   const r = sh('cargo', args, { stdio: ['ignore', 'pipe', 'inherit'] });

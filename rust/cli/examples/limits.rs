@@ -60,10 +60,7 @@ fn main() {
     let ks = format!("[{}]", knots.join(", "));
     let (s, t) = time(|| Scene::from_json_str(&scene("", "x^2 + y^2 + z^2 - 1", &ks)).unwrap());
     let (_, t2) = time(|| s.solve().unwrap());
-    println!(
-        "| knots | {MAX_KNOTS} | validate {t:.2} ms; solve {} frames {t2:.1} ms |",
-        s.timing().frames()
-    );
+    println!("| knots | {MAX_KNOTS} | validate {t:.2} ms; solve {} frames {t2:.1} ms |", s.timing().frames());
     let frames = format!(", \"fps\": 100, \"duration\": {}", MAX_FRAMES / 100);
     let (s, _) = time(|| {
         Scene::from_json_str(&scene(&frames, "x^2 + y^2 + z^2 - 1", "[[0, 0.02], [1000, 0.02]]")).unwrap()
@@ -75,7 +72,7 @@ fn main() {
         out.velocity.len() * 190 / 1_000_000
     );
     let s = Scene::from_json_str(&scene("", "x^2 + y^2 + z^2 - 1", "[[0, 1], [2, 1]]")).unwrap();
-    let c = s.curve().unwrap();
+    let c = s.curve();
     let (m, t) = time(|| Mesher::default().mesh(&c.g, s.bounds, MAX_RESOLUTION).unwrap());
     println!(
         "| mesh resolution | {MAX_RESOLUTION} cells per axis | {t:.0} ms for one sphere, {} triangles, grid {} MB |",

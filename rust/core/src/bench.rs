@@ -25,7 +25,9 @@ use crate::curve::Curve;
 use crate::expr::{Expr, Jet2};
 use crate::ik::{solve_sequence, ArmConfig, Target};
 use crate::mesh::Mesher;
-use crate::sampler::{linear_targets, march_to, taylor, velocity_targets, FrameTarget, MarchState, Marcher, Sample};
+use crate::sampler::{
+    linear_targets, march_to, taylor, velocity_targets, FrameTarget, MarchState, Marcher, Sample,
+};
 use crate::scene::Scene;
 use crate::solve::Which;
 use crate::Error;
@@ -109,7 +111,7 @@ impl Bench {
     pub fn new(sizes: Sizes) -> Result<Bench, Error> {
         let variants = [0.40, 0.41].map(|r| scene_json(sizes.fps, sizes.duration, r));
         let scene = Scene::from_json_str(&variants[0])?;
-        let curve = scene.curve()?;
+        let curve = scene.curve().clone();
 
         // Cell centres of an n³ lattice over the bounds (never on the z axis, where the torus'
         // sqrt(x² + y²) has no derivative).

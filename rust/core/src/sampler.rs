@@ -584,7 +584,15 @@ pub fn sample(spec: &SampleSpec, with_exact: bool) -> Result<Sampling, Error> {
     } else {
         None
     };
-    Ok(Sampling { method: spec.method, length, velocity, linear, exact, singular_points, substeps: m.substeps })
+    Ok(Sampling {
+        method: spec.method,
+        length,
+        velocity,
+        linear,
+        exact,
+        singular_points,
+        substeps: m.substeps,
+    })
 }
 
 /// How far a method's velocity samples are from the exact ones (the page's error readout).

@@ -25,7 +25,7 @@ fuzz_target!(|data: &[u8]| {
     if !(travel <= 500.0 * scene.max_step()) {
         return;
     }
-    let Ok(curve) = scene.curve() else { return };
+    let curve = scene.curve();
     match scene.sample_with(&curve, scene.method) {
         Ok(out) => {
             for s in out.velocity.iter().chain(&out.linear) {

@@ -339,12 +339,8 @@ impl Bundle {
     /// Singular points crossed, [`SingularField`] layout.
     #[wasm_bindgen(js_name = singularPoints)]
     pub fn singular_points(&self) -> Float64Array {
-        let v: Vec<f64> = self
-            .sol
-            .singular_points
-            .iter()
-            .flat_map(|p| [p.p.x, p.p.y, p.p.z, p.s, p.sigma])
-            .collect();
+        let v: Vec<f64> =
+            self.sol.singular_points.iter().flat_map(|p| [p.p.x, p.p.y, p.p.z, p.s, p.sigma]).collect();
         Float64Array::from(&v[..])
     }
 

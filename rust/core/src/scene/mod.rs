@@ -49,10 +49,9 @@ mod speed;
 mod tests;
 
 use crate::curve::Curve;
-use crate::ik::{solve_sequence, ArmConfig, ArmPose, Target};
+use crate::ik::ArmConfig;
 use crate::mesh::MAX_RESOLUTION;
-use crate::sampler::Sample;
-use crate::sampler::{compare, sample, Method, MethodErrors, SampleSpec, Sampling, Timing};
+use crate::sampler::{Method, Timing};
 use crate::speed::{Interp, SpeedProfile};
 use crate::surface::Surface;
 use crate::Error;
@@ -70,12 +69,15 @@ pub const MAX_FRAMES: usize = 100_000;
 /// Default mesh resolution.
 pub const DEFAULT_RESOLUTION: u32 = 48;
 
-/// A validated scene.
+/// A validated scene, with its curve compiled once ([`Scene::curve`]).
+///
+/// g, q and params are read-only (their accessors): the compiled curve is made from them when
+/// the scene is parsed. The other fields may be changed freely.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
-    pub g: String,
-    pub q: String,
-    pub params: Vec<(String, f64)>,
+    g: String,
+    q: String,
+    params: Vec<(String, f64)>,
     pub start: DVec3,
     pub reverse: bool,
     pub speed: SpeedProfile,
@@ -86,15 +88,19 @@ pub struct Scene {
     pub resolution: u32,
     /// The arm; `None` places it automatically ([`ArmConfig::auto`]).
     pub arm: Option<ArmConfig>,
+    /// g = q = 0 compiled from `g`, `q` and `params` (eq. 1).
+    compiled: Compiled,
 }
 
-/// The arm's poses for both sequences (the paper's "skeleton sequence", section 2.5).
-#[derive(Clone, Debug, PartialEq)]
-pub struct ArmSequences {
-    /// The arm used: the scene's, or the automatic placement.
-    pub config: ArmConfig,
-    pub velocity: Vec<ArmPose>,
-    pub linear: Vec<ArmPose>,
+/// The compiled curve of a scene's g, q and params. Equal when the texts and params it was
+/// compiled from are (which [`Scene`]'s other fields compare), so it compares equal always.
+#[derive(Clone, Debug)]
+struct Compiled(Curve);
+
+impl PartialEq for Compiled {
+    fn eq(&self, _: &Compiled) -> bool {
+        true
+    }
 }
 
 impl Scene {
@@ -262,10 +268,23 @@ impl Scene {
             None => None,
             Some(v) => Some(ArmConfig::from_json(v)?),
         };
-        let scene =
-            Scene { g, q, params, start, reverse, speed, fps, duration, method, bounds, resolution, arm };
-        scene.curve()?; // report expression errors now
-        Ok(scene)
+        // Compiling reports expression errors now, and is done once per scene.
+        let compiled = Compiled(compile(&g, &q, &params)?);
+        Ok(Scene {
+            g,
+            q,
+            params,
+            start,
+            reverse,
+            speed,
+            fps,
+            duration,
+            method,
+            bounds,
+            resolution,
+            arm,
+            compiled,
+        })
     }
 
     /// The normalised JSON form (every key present); `from_value(to_json())` round-trips.
@@ -299,56 +318,24 @@ impl Scene {
         v
     }
 
-    /// The readout of `sampling`'s method against the exact one (the page's error line): for
-    /// `exact` itself only the max residual; otherwise the scene is also sampled exactly and
-    /// compared frame by frame ([`compare`]).
-    pub fn method_errors(&self, curve: &Curve, sampling: &Sampling) -> Result<MethodErrors, Error> {
-        if sampling.method == Method::Exact {
-            let max_residual = sampling.velocity.iter().map(|s| s.residual).fold(0.0, f64::max);
-            return Ok(MethodErrors { max_residual, ..MethodErrors::default() });
-        }
-        let exact = self.sample_with(curve, Method::Exact)?;
-        Ok(compare(curve, &sampling.velocity, &exact.velocity, self.max_step()))
+    /// The expression of surface g.
+    pub fn g(&self) -> &str {
+        &self.g
     }
 
-    /// Solve the arm for both sequences: targets are the samples, with the curve's k (travel
-    /// direction) and c (eq. 5) at each for the hand orientation.
-    pub fn arm_poses(&self, curve: &Curve, sampling: &Sampling) -> ArmSequences {
-        let targets = |seq: &[Sample]| -> Vec<Target> {
-            seq.iter()
-                .map(|s| {
-                    let f = curve.frame(s.p);
-                    let c = if f.c.is_finite() { f.c } else { DVec3::ZERO };
-                    Target { p: s.p, k: s.k, c }
-                })
-                .collect()
-        };
-        let (tv, tl) = (targets(&sampling.velocity), targets(&sampling.linear));
-        let config = self.arm.clone().unwrap_or_else(|| {
-            let pts: Vec<DVec3> = tv.iter().chain(&tl).map(|t| t.p).collect();
-            ArmConfig::auto(&pts)
-        });
-        let velocity = solve_sequence(&config, &tv);
-        let linear = solve_sequence(&config, &tl);
-        ArmSequences { config, velocity, linear }
+    /// The expression of surface q.
+    pub fn q(&self) -> &str {
+        &self.q
     }
 
-    fn param_refs(&self) -> Vec<(&str, f64)> {
-        self.params.iter().map(|(n, v)| (n.as_str(), *v)).collect()
+    /// The named parameters, in the order of the scene file.
+    pub fn params(&self) -> &[(String, f64)] {
+        &self.params
     }
 
-    /// Compile g and q into the curve g = q = 0 (eq. 1).
-    pub fn curve(&self) -> Result<Curve, Error> {
-        let p = self.param_refs();
-        let g = Surface::parse(&self.g, &p).map_err(|e| Error::at("surfaces.g", e))?;
-        let q = Surface::parse(&self.q, &p).map_err(|e| Error::at("surfaces.q", e))?;
-        if g.expr().is_constant() {
-            return Err(Error::at("surfaces.g", "does not depend on x, y or z"));
-        }
-        if q.expr().is_constant() {
-            return Err(Error::at("surfaces.q", "does not depend on x, y or z"));
-        }
-        Ok(Curve::new(g, q))
+    /// The curve g = q = 0 (eq. 1), compiled when the scene was parsed.
+    pub fn curve(&self) -> &Curve {
+        &self.compiled.0
     }
 
     /// Longest exact-march substep: a tenth of the box diagonal.
@@ -359,23 +346,18 @@ impl Scene {
     pub fn timing(&self) -> Timing {
         Timing { fps: self.fps, duration: self.duration }
     }
+}
 
-    /// Both sample sequences for this scene.
-    pub fn sample(&self) -> Result<Sampling, Error> {
-        let curve = self.curve()?;
-        self.sample_with(&curve, self.method)
+/// Compile g and q with `params` into the curve g = q = 0 (eq. 1).
+fn compile(g: &str, q: &str, params: &[(String, f64)]) -> Result<Curve, Error> {
+    let p: Vec<(&str, f64)> = params.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+    let g = Surface::parse(g, &p).map_err(|e| Error::at("surfaces.g", e))?;
+    let q = Surface::parse(q, &p).map_err(|e| Error::at("surfaces.q", e))?;
+    if g.expr().is_constant() {
+        return Err(Error::at("surfaces.g", "does not depend on x, y or z"));
     }
-
-    /// Both sample sequences, on an already compiled curve and with a chosen method.
-    pub fn sample_with(&self, curve: &Curve, method: Method) -> Result<Sampling, Error> {
-        sample(&SampleSpec {
-            curve,
-            start: self.start,
-            reverse: self.reverse,
-            speed: &self.speed,
-            timing: self.timing(),
-            method,
-            max_step: self.max_step(),
-        }, false)
+    if q.expr().is_constant() {
+        return Err(Error::at("surfaces.q", "does not depend on x, y or z"));
     }
+    Ok(Curve::new(g, q))
 }

@@ -22,7 +22,6 @@
 
 mod output;
 
-use crate::curve::Curve;
 use crate::ik::{solve_sequence, ArmConfig, ArmPose, Target};
 use crate::mesh::{Mesh, Mesher};
 use crate::sampler::{method_errors, sample, Method, MethodErrors, Sample, SampleSpec, SingularPoint};
@@ -77,7 +76,8 @@ pub struct ArmSequences {
 /// against these in the tests and printed by the benchmarks.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SolveStats {
-    /// Expressions compiled during the solve (g and q when the scene was not compiled yet).
+    /// Expressions compiled during the solve: 0, as the scene was compiled when it was parsed
+    /// (so a recompute, parse + solve, compiles g and q once each).
     pub compiles: u64,
     /// Hessian evaluations (frames, eq. 5) while sampling, per surface: one at the start (shared
     /// by every sequence), one per accepted march substep, one per eq. (10) step — so
@@ -96,10 +96,8 @@ pub struct SolveStats {
 /// Everything computed for one scene.
 #[derive(Clone, Debug)]
 pub struct Solution {
-    /// The scene solved.
+    /// The scene solved (its compiled curve: `scene.curve()`).
     pub scene: Scene,
-    /// Its curve g = q = 0, compiled (eq. 1).
-    pub curve: Curve,
     pub method: Method,
     /// s(duration) − s(0): the signed arc length travelled.
     pub length: f64,
@@ -127,8 +125,8 @@ fn key(f: impl FnOnce(&mut std::hash::DefaultHasher)) -> u64 {
 
 impl Scene {
     fn hash_surfaces(&self, h: &mut std::hash::DefaultHasher) {
-        (&self.g, &self.q).hash(h);
-        for (name, v) in &self.params {
+        (self.g(), self.q()).hash(h);
+        for (name, v) in self.params() {
             (name, v.to_bits()).hash(h);
         }
         for b in &self.bounds {
@@ -160,12 +158,11 @@ impl Scene {
 
     /// Solve the scene, keeping `previous`'s trace when [`Scene::trace_key`] is unchanged.
     pub fn solve_reusing(&self, previous: Option<&Solution>) -> Result<Solution, Error> {
-        let c0 = eval_counts();
-        let curve = self.curve()?;
         let c1 = eval_counts();
+        let curve = self.curve();
         let sampling = sample(
             &SampleSpec {
-                curve: &curve,
+                curve,
                 start: self.start,
                 reverse: self.reverse,
                 speed: &self.speed,
@@ -176,18 +173,18 @@ impl Scene {
             true,
         )?;
         let c2 = eval_counts();
-        let errors = method_errors(&curve, &sampling, self.max_step());
+        let errors = method_errors(curve, &sampling, self.max_step());
         let arm = arm_poses(self, &sampling.velocity, &sampling.linear);
         let c3 = eval_counts();
         let reuse = previous.filter(|p| p.scene.trace_key() == self.trace_key());
         let components = match reuse {
             Some(p) => p.components.clone(),
-            None => trace_scene(&curve, &self.bounds, self.start)?,
+            None => trace_scene(curve, &self.bounds, self.start)?,
         };
         let c4 = eval_counts();
         let eq10_steps = if self.method == Method::Exact { 0 } else { self.timing().frames() as u64 };
         let stats = SolveStats {
-            compiles: c1.compiles - c0.compiles,
+            compiles: c4.compiles - c1.compiles,
             // Each frame evaluates both surfaces' Hessians.
             sampling_hessians: (c2.hessians - c1.hessians) / 2,
             substeps: sampling.substeps as u64,
@@ -198,7 +195,6 @@ impl Scene {
         debug_assert_eq!(c3.hessians, c2.hessians, "errors and arm must not evaluate Hessians");
         Ok(Solution {
             scene: self.clone(),
-            curve,
             method: sampling.method,
             length: sampling.length,
             velocity: sampling.velocity,
@@ -216,8 +212,9 @@ impl Scene {
 /// Solve the arm for both sequences: targets are the samples, with the travel tangent k and
 /// the curvature vector c (eq. 5) kept in each for the hand orientation.
 fn arm_poses(scene: &Scene, velocity: &[Sample], linear: &[Sample]) -> ArmSequences {
-    let targets =
-        |seq: &[Sample]| -> Vec<Target> { seq.iter().map(|s| Target { p: s.p, k: s.k, c: s.c_or_zero() }).collect() };
+    let targets = |seq: &[Sample]| -> Vec<Target> {
+        seq.iter().map(|s| Target { p: s.p, k: s.k, c: s.c_or_zero() }).collect()
+    };
     let (tv, tl) = (targets(velocity), targets(linear));
     let config = scene.arm.clone().unwrap_or_else(|| {
         let pts: Vec<_> = tv.iter().chain(&tl).map(|t| t.p).collect();
@@ -278,8 +275,8 @@ impl Solution {
     /// surfaces (no recompile). Cache it by [`Scene::mesh_key`].
     pub fn mesh(&self, mesher: &mut Mesher, which: Which) -> Result<Mesh, Error> {
         let s = match which {
-            Which::G => &self.curve.g,
-            Which::Q => &self.curve.q,
+            Which::G => &self.scene.curve().g,
+            Which::Q => &self.scene.curve().q,
         };
         mesher.mesh(s, self.scene.bounds, self.scene.resolution)
     }

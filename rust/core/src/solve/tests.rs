@@ -61,7 +61,7 @@ fn solution_matches_independent_recomputation() {
         for method in ["exact", "taylor-projected"] {
             let scene = with_method(&preset(name), method);
             let sol = scene.solve().unwrap();
-            let curve = scene.curve().unwrap();
+            let curve = scene.curve();
             for smp in sol.velocity.iter().chain(&sol.linear).chain(sol.exact.iter().flatten()) {
                 assert_eq!(smp.frame, curve.frame(smp.p), "{name} {method}: kept frame at {}", smp.p);
             }
@@ -79,7 +79,7 @@ fn solution_matches_independent_recomputation() {
                 let exact = with_method(&preset(name), "exact").solve().unwrap();
                 assert_eq!(sol.exact.as_deref(), Some(&exact.velocity[..]));
                 assert_eq!(sol.linear, exact.linear, "the linear sequence does not depend on the method");
-                let want = compare(&curve, &sol.velocity, &exact.velocity, scene.max_step());
+                let want = compare(curve, &sol.velocity, &exact.velocity, scene.max_step());
                 assert_eq!(sol.errors, want);
                 assert!(sol.errors.max_timing_error > 0.0);
             } else {
