@@ -68,8 +68,8 @@ fn main() {
     let (out, t) = time(|| s.solve().unwrap());
     println!(
         "| frames per sequence | {MAX_FRAMES} | solve (exact + linear sampling, arm, trace) {t:.0} ms ({} samples each), output JSON ≈ {} MB |",
-        out.velocity.len(),
-        out.velocity.len() * 190 / 1_000_000
+        out.sampling.velocity.len(),
+        out.sampling.velocity.len() * 190 / 1_000_000
     );
     let s = Scene::from_json_str(&scene("", "x^2 + y^2 + z^2 - 1", "[[0, 1], [2, 1]]")).unwrap();
     let c = s.curve();

@@ -138,7 +138,7 @@ impl Bench {
         let targets = |seq: &[Sample]| -> Vec<Target> {
             seq.iter().map(|s| Target { p: s.p, k: s.k, c: s.c_or_zero() }).collect()
         };
-        let ik_targets = [targets(&solution.velocity), targets(&solution.linear)];
+        let ik_targets = [targets(&solution.sampling.velocity), targets(&solution.sampling.linear)];
 
         Ok(Bench {
             sizes,

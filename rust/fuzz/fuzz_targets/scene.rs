@@ -1,5 +1,5 @@
 //! Fuzz the scene loader end to end: any text is either rejected with a one-line error, or
-//! samples (both sequences) and solves the arm without panicking, and never yields NaN.
+//! solves (both sequences, the arm, the trace) without panicking, and never yields NaN.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 use velocurve_core::Scene;
@@ -25,13 +25,12 @@ fuzz_target!(|data: &[u8]| {
     if !(travel <= 500.0 * scene.max_step()) {
         return;
     }
-    let curve = scene.curve();
-    match scene.sample_with(&curve, scene.method) {
+    match scene.solve() {
         Ok(out) => {
-            for s in out.velocity.iter().chain(&out.linear) {
+            for s in out.sampling.velocity.iter().chain(&out.sampling.linear) {
                 assert!(s.p.is_finite(), "non-finite sample {:?}", s.p);
             }
-            let arm = scene.arm_poses(&curve, &out);
+            let arm = &out.arm;
             for p in arm.velocity.iter().chain(&arm.linear) {
                 assert!(p.tip.is_finite() && p.distance.is_finite(), "non-finite pose");
             }

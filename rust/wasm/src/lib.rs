@@ -220,18 +220,18 @@ impl Bundle {
     /// Samples per sequence (N + 1).
     #[wasm_bindgen(getter)]
     pub fn count(&self) -> usize {
-        self.sol.velocity.len()
+        self.sol.sampling.velocity.len()
     }
 
     /// s(duration) − s(0), the signed arc length travelled.
     #[wasm_bindgen(getter)]
     pub fn length(&self) -> f64 {
-        self.sol.length
+        self.sol.sampling.length
     }
 
     #[wasm_bindgen(getter)]
     pub fn method(&self) -> Method {
-        self.sol.method.into()
+        self.sol.sampling.method.into()
     }
 
     #[wasm_bindgen(getter)]
@@ -339,8 +339,13 @@ impl Bundle {
     /// Singular points crossed, [`SingularField`] layout.
     #[wasm_bindgen(js_name = singularPoints)]
     pub fn singular_points(&self) -> Float64Array {
-        let v: Vec<f64> =
-            self.sol.singular_points.iter().flat_map(|p| [p.p.x, p.p.y, p.p.z, p.s, p.sigma]).collect();
+        let v: Vec<f64> = self
+            .sol
+            .sampling
+            .singular_points
+            .iter()
+            .flat_map(|p| [p.p.x, p.p.y, p.p.z, p.s, p.sigma])
+            .collect();
         Float64Array::from(&v[..])
     }
 

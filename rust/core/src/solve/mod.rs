@@ -24,7 +24,7 @@ mod output;
 
 use crate::ik::{solve_sequence, ArmConfig, ArmPose, Target};
 use crate::mesh::{Mesh, Mesher};
-use crate::sampler::{method_errors, sample, Method, MethodErrors, Sample, SampleSpec, SingularPoint};
+use crate::sampler::{method_errors, sample, Method, MethodErrors, Sample, SampleSpec, Sampling};
 use crate::scene::Scene;
 use crate::surface::eval_counts;
 use crate::trace::{trace_scene, Polyline};
@@ -98,16 +98,9 @@ pub struct SolveStats {
 pub struct Solution {
     /// The scene solved (its compiled curve: `scene.curve()`).
     pub scene: Scene,
-    pub method: Method,
-    /// s(duration) − s(0): the signed arc length travelled.
-    pub length: f64,
-    pub velocity: Vec<Sample>,
-    pub linear: Vec<Sample>,
-    /// The exact velocity sequence when the method is not exact (the error readout's reference,
-    /// drawn as ghosts); `None` for `exact`, whose velocity sequence is that sequence.
-    pub exact: Option<Vec<Sample>>,
-    /// Singular points crossed by the method's sequences.
-    pub singular_points: Vec<SingularPoint>,
+    /// The sequences: velocity (the scene's method), linear, the exact reference when the
+    /// method is not exact, and the singular points crossed.
+    pub sampling: Sampling,
     /// The method against exact.
     pub errors: MethodErrors,
     pub arm: ArmSequences,
@@ -193,19 +186,7 @@ impl Scene {
             trace_reused: reuse.is_some(),
         };
         debug_assert_eq!(c3.hessians, c2.hessians, "errors and arm must not evaluate Hessians");
-        Ok(Solution {
-            scene: self.clone(),
-            method: sampling.method,
-            length: sampling.length,
-            velocity: sampling.velocity,
-            linear: sampling.linear,
-            exact: sampling.exact,
-            singular_points: sampling.singular_points,
-            errors,
-            arm,
-            components,
-            stats,
-        })
+        Ok(Solution { scene: self.clone(), sampling, errors, arm, components, stats })
     }
 }
 
@@ -238,8 +219,8 @@ impl Solution {
     /// The samples of `seq`.
     pub fn samples(&self, seq: Sequence) -> &[Sample] {
         match seq {
-            Sequence::Velocity => &self.velocity,
-            Sequence::Linear => &self.linear,
+            Sequence::Velocity => &self.sampling.velocity,
+            Sequence::Linear => &self.sampling.linear,
         }
     }
 
@@ -254,7 +235,7 @@ impl Solution {
     /// The exact velocity samples: the reference sequence, or the velocity sequence itself when
     /// the method is exact.
     pub fn exact_samples(&self) -> &[Sample] {
-        self.exact.as_deref().unwrap_or(&self.velocity)
+        self.sampling.exact.as_deref().unwrap_or(&self.sampling.velocity)
     }
 
     /// The speed profile at `count` (2 to 10,000) evenly spaced times over [0, duration].

@@ -35,11 +35,12 @@ impl Solution {
     pub fn to_json(&self) -> Value {
         json!({
             "version": 1,
-            "method": self.method.name(),
-            "length": self.length,
-            "velocity": self.velocity.iter().map(|s| sample_json(s, true)).collect::<Vec<_>>(),
-            "linear": self.linear.iter().map(|s| sample_json(s, false)).collect::<Vec<_>>(),
+            "method": self.sampling.method.name(),
+            "length": self.sampling.length,
+            "velocity": self.sampling.velocity.iter().map(|s| sample_json(s, true)).collect::<Vec<_>>(),
+            "linear": self.sampling.linear.iter().map(|s| sample_json(s, false)).collect::<Vec<_>>(),
             "singular_points": self
+                .sampling
                 .singular_points
                 .iter()
                 .map(|p| json!({"p": p.p.to_array(), "s": p.s, "sigma": p.sigma}))
@@ -57,7 +58,7 @@ impl Solution {
     /// (full f64 precision, shortest round-trip form).
     pub fn to_csv(&self) -> String {
         let mut s = String::from("sequence,n,t,s,v,x,y,z,residual\n");
-        for (name, seq) in [("velocity", &self.velocity), ("linear", &self.linear)] {
+        for (name, seq) in [("velocity", &self.sampling.velocity), ("linear", &self.sampling.linear)] {
             for (n, smp) in seq.iter().enumerate() {
                 let _ = writeln!(
                     s,

@@ -62,7 +62,13 @@ fn solution_matches_independent_recomputation() {
             let scene = with_method(&preset(name), method);
             let sol = scene.solve().unwrap();
             let curve = scene.curve();
-            for smp in sol.velocity.iter().chain(&sol.linear).chain(sol.exact.iter().flatten()) {
+            for smp in sol
+                .sampling
+                .velocity
+                .iter()
+                .chain(&sol.sampling.linear)
+                .chain(sol.sampling.exact.iter().flatten())
+            {
                 assert_eq!(smp.frame, curve.frame(smp.p), "{name} {method}: kept frame at {}", smp.p);
             }
             let targets = |seq: &[Sample]| -> Vec<Target> {
@@ -73,18 +79,21 @@ fn solution_matches_independent_recomputation() {
                     })
                     .collect()
             };
-            assert_eq!(sol.arm.velocity, solve_sequence(&sol.arm.config, &targets(&sol.velocity)));
-            assert_eq!(sol.arm.linear, solve_sequence(&sol.arm.config, &targets(&sol.linear)));
+            assert_eq!(sol.arm.velocity, solve_sequence(&sol.arm.config, &targets(&sol.sampling.velocity)));
+            assert_eq!(sol.arm.linear, solve_sequence(&sol.arm.config, &targets(&sol.sampling.linear)));
             if method != "exact" {
                 let exact = with_method(&preset(name), "exact").solve().unwrap();
-                assert_eq!(sol.exact.as_deref(), Some(&exact.velocity[..]));
-                assert_eq!(sol.linear, exact.linear, "the linear sequence does not depend on the method");
-                let want = compare(curve, &sol.velocity, &exact.velocity, scene.max_step());
+                assert_eq!(sol.sampling.exact.as_deref(), Some(&exact.sampling.velocity[..]));
+                assert_eq!(
+                    sol.sampling.linear, exact.sampling.linear,
+                    "the linear sequence does not depend on the method"
+                );
+                let want = compare(curve, &sol.sampling.velocity, &exact.sampling.velocity, scene.max_step());
                 assert_eq!(sol.errors, want);
                 assert!(sol.errors.max_timing_error > 0.0);
             } else {
-                assert!(sol.exact.is_none());
-                let r = sol.velocity.iter().map(|s| s.residual).fold(0.0, f64::max);
+                assert!(sol.sampling.exact.is_none());
+                let r = sol.sampling.velocity.iter().map(|s| s.residual).fold(0.0, f64::max);
                 assert_eq!(sol.errors, MethodErrors { max_residual: r, ..MethodErrors::default() });
             }
         }
@@ -131,7 +140,11 @@ fn csv_rows_are_the_samples() {
     let n = sol.scene.timing().frames() + 1;
     assert_eq!(lines.len(), 1 + 2 * n);
     for (i, line) in lines[1..].iter().enumerate() {
-        let (name, smp) = if i < n { ("velocity", &sol.velocity[i]) } else { ("linear", &sol.linear[i - n]) };
+        let (name, smp) = if i < n {
+            ("velocity", &sol.sampling.velocity[i])
+        } else {
+            ("linear", &sol.sampling.linear[i - n])
+        };
         let f: Vec<&str> = line.split(',').collect();
         assert_eq!((f[0], f[1].parse::<usize>().unwrap()), (name, i % n));
         let x: Vec<f64> = f[2..].iter().map(|x| x.parse().unwrap()).collect();
