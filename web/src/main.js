@@ -56,6 +56,7 @@ async function main() {
   let draft = null; // the scene as edited (may be invalid)
   let valid = null; // the last scene the core accepted (normalised)
   let current = null; // the bundle drawn
+  let currentText = null; // the scene text that bundle was solved from (for the exports)
   let revision = 0;
   const drawn = { meshKey: null, traceKey: null };
 
@@ -104,7 +105,7 @@ async function main() {
       if (keepDraft && valid) saveDraft(sent, valid);
     } else {
       panel.showError('');
-      res.bundle.sceneText = sceneText(sent);
+      currentText = sceneText(sent);
       draw(res.bundle, reframe);
       valid = res.bundle.scene;
       draft = structuredClone(valid);
@@ -322,7 +323,7 @@ async function main() {
   $('btn-csv').addEventListener('click', async () => {
     if (!current) return;
     try {
-      download('velocurve-samples.csv', await client.exportText('csv', current.sceneText), 'text/csv');
+      download('velocurve-samples.csv', await client.exportText('csv', currentText), 'text/csv');
     } catch (e) {
       notice(`CSV export failed: ${e.message}`);
     }
@@ -330,7 +331,7 @@ async function main() {
   $('btn-bvh').addEventListener('click', async () => {
     if (!current) return;
     try {
-      const text = await client.exportText('bvh', current.sceneText, { sequence: 'velocity' });
+      const text = await client.exportText('bvh', currentText, { sequence: 'velocity' });
       download('velocurve-velocity.bvh', text, 'text/plain');
     } catch (e) {
       notice(`BVH export failed: ${e.message}`);
@@ -370,7 +371,22 @@ async function main() {
           },
           hasBvh: Boolean(current?.hasBvh),
           knots: editor.knotClientPositions(),
+          calls: current?.calls ? { ...current.calls } : null,
+          stats: current?.stats ? [...current.stats] : null,
         };
+      },
+      /** Every string in the last bundle outside its `scene` object, with its path: the core
+       * sends data as typed arrays and numbers, so only short keys and names may appear. */
+      bundleStrings() {
+        const out = [];
+        const walk = (v, path) => {
+          if (typeof v === 'string') out.push([path, v]);
+          else if (v && typeof v === 'object' && !ArrayBuffer.isView(v))
+            for (const [k, x] of Object.entries(v))
+              if (!(path === '' && k === 'scene')) walk(x, `${path}.${k}`);
+        };
+        walk(current, '');
+        return out;
       },
       /** Client coordinates of world point `xyz` in view 0 (linear) or 1 (velocity). */
       project(xyz, view) {
