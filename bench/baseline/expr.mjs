@@ -8,7 +8,7 @@
 //   (order 2) by hand-written forward-mode dual numbers, generated as straight-line code (one
 //   set of locals per node of the parsed expression) and compiled by `new Function`. Writes
 //   out[0] = f, out[1..4] = ∇f, out[4..10] = Hessian [xx, xy, xz, yy, yz, zz].
-// Same grammar as rust/core/src/expr.rs: -x^2 is -(x^2), 2^3^2 is 2^9.
+// Same grammar as rust/core/src/expr/: -x^2 is -(x^2), 2^3^2 is 2^9.
 
 const FUNCS = {
   sin: 'Math.sin',

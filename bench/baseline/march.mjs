@@ -1,5 +1,5 @@
 // The JavaScript baseline's sampler: the same algorithms as rust/core/src/curve.rs and
-// sampler.rs (Gauss–Newton projection, the frame of eqs. (3) and (5), the plane-section march
+// sampler/march.rs (Gauss–Newton projection, the frame of eqs. (3) and (5), the plane-section march
 // with 6-point Gauss–Legendre, eq. (10)), with the same tolerances, so that both take the same
 // iterations. Vectors are [x, y, z] arrays; the jets go through Float64Array scratch buffers.
 // Not ported: locating singular crossings (the benchmark curve has none). Never used by the app.
@@ -178,7 +178,7 @@ export function makeCurve(gText, qText, params) {
   return { grads, residual, frame, project, solveOnPlane };
 }
 
-/** The exact arc-length march (sampler.rs `Marcher`). */
+/** The exact arc-length march (sampler/march.rs `Marcher`). */
 export function makeMarcher(curve, maxStep) {
   function arc(pa, n, c, sigma) {
     let sum = 0;
@@ -270,7 +270,7 @@ export function makeMarcher(curve, maxStep) {
 }
 
 /** Exact samples at the arc lengths `targets` (s[0] = 0): positions (x, y, z per sample) and
- * residuals, as sampler.rs `march_to` makes them. */
+ * residuals, as sampler/mod.rs `march_to` makes them. */
 export function marchTo(curve, marcher, st0, targets, positions, residuals) {
   const st = { p: st0.p, t: st0.t, orient: st0.orient };
   let prev = 0;

@@ -10,10 +10,9 @@
 //! the exact gradient ∇f/|∇f| of the expression at each vertex rather than the grid's finite
 //! differences. Output is packed to `f32` once, here, at the boundary to the renderer.
 //!
-//! Why not call the crate: measured with `npm run bench` (callgrind, native), meshing a torus
-//! through `fast-surface-nets` plus point-at-a-time evaluation took 214M instructions at 64³ and
-//! 1565M at 128³; this module takes 29M and 148M (7.3× and 10.6× fewer). The crate stays as a
-//! dev-dependency, the reference of the bit-for-bit test.
+//! Why not call the crate: measured (callgrind instruction counts in `bench/README.md`), this
+//! module meshes the benchmark torus 7–10× cheaper than `fast-surface-nets` with point-at-a-time
+//! evaluation. The crate stays as a dev-dependency, the reference of the bit-for-bit test.
 //!
 //! The field is evaluated a grid row at a time ([`Expr::grid`]), and rows whose values provably
 //! keep one sign (interval bounds, [`Grid::bounds`]) are not evaluated unless a neighbouring row
@@ -30,6 +29,16 @@ use glam::DVec3;
 
 /// Largest mesh resolution accepted (cells per axis).
 pub const MAX_RESOLUTION: u32 = 256;
+
+/// The one check of a mesh resolution (the scene's `resolution` and [`Mesher::mesh`]): an
+/// integer from 2 to [`MAX_RESOLUTION`].
+pub fn check_resolution(r: u64) -> Result<u32, Error> {
+    if (2..=u64::from(MAX_RESOLUTION)).contains(&r) {
+        Ok(r as u32)
+    } else {
+        Err(Error::at("resolution", format!("must be an integer from 2 to {MAX_RESOLUTION}, got {r}")))
+    }
+}
 
 /// A triangle mesh with flat `f32` buffers, ready for a GPU.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -251,12 +260,7 @@ impl Nets {
 impl Mesher {
     /// Mesh `surface` over the box `bounds` with `resolution` cells per axis (2..=256).
     pub fn mesh(&mut self, surface: &Surface, bounds: [DVec3; 2], resolution: u32) -> Result<Mesh, Error> {
-        if !(2..=MAX_RESOLUTION).contains(&resolution) {
-            return Err(Error::at(
-                "resolution",
-                format!("must be an integer from 2 to {MAX_RESOLUTION}, got {resolution}"),
-            ));
-        }
+        let resolution = check_resolution(u64::from(resolution))?;
         let n = resolution as usize + 1;
         let words = n.div_ceil(64);
         let (lo, hi) = (bounds[0], bounds[1]);

@@ -6,7 +6,6 @@
 //! text, clipped to 40 characters: `[0,0]`) for the top-level fields, [`show`] (items spaced and
 //! clipped: `[1, -2, 0.3]`) for the `arm` object.
 
-use crate::expr::MAX_EXPR_LEN;
 use crate::Error;
 use glam::DVec3;
 use serde_json::{Map, Value};
@@ -128,23 +127,13 @@ pub(crate) fn close(a: &str, b: &str) -> bool {
     prev[b.len()] <= 2
 }
 
-/// An expression's text (`surfaces.g`, `surfaces.q`): a string of at most [`MAX_EXPR_LEN`]
-/// characters. It is compiled later ([`crate::Scene::curve`]).
+/// An expression's text (`surfaces.g`, `surfaces.q`). Its length limit
+/// ([`crate::expr::MAX_EXPR_LEN`]) and grammar are checked once, when it is compiled at the end
+/// of parsing ([`crate::Scene::curve`]).
 pub(crate) fn expr_text(v: Option<&Value>, field: &str) -> Result<String, Error> {
     match v {
         None => Err(Error::at(field, "missing (an expression in x, y, z is required)")),
-        Some(Value::String(s)) => {
-            if s.chars().count() > MAX_EXPR_LEN {
-                return Err(Error::at(
-                    field,
-                    format!(
-                        "expression is {} characters long, the limit is {MAX_EXPR_LEN}",
-                        s.chars().count()
-                    ),
-                ));
-            }
-            Ok(s.clone())
-        }
+        Some(Value::String(s)) => Ok(s.clone()),
         Some(v) => Err(Error::at(field, format!("expected a string, got {}", type_name(v)))),
     }
 }

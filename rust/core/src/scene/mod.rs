@@ -50,7 +50,7 @@ mod tests;
 
 use crate::curve::Curve;
 use crate::ik::ArmConfig;
-use crate::mesh::MAX_RESOLUTION;
+use crate::mesh::{check_resolution, MAX_RESOLUTION};
 use crate::sampler::{Method, Timing};
 use crate::speed::{Interp, SpeedProfile};
 use crate::surface::Surface;
@@ -255,8 +255,8 @@ impl Scene {
         let resolution = match m.get("resolution") {
             None => DEFAULT_RESOLUTION,
             Some(v) => match v.as_u64() {
-                Some(r) if (2..=MAX_RESOLUTION as u64).contains(&r) => r as u32,
-                _ => {
+                Some(r) => check_resolution(r)?,
+                None => {
                     return Err(Error::at(
                         "resolution",
                         format!("must be an integer from 2 to {MAX_RESOLUTION}, got {}", short(v)),
