@@ -38,13 +38,16 @@ use serde_json::json;
 const TORUS: &str = include_str!("../../../tests/fixtures/presets/torus-plane.json");
 
 /// The benchmark scene: the torus preset (`tests/fixtures/presets/torus-plane.json`: R = 1,
-/// tube radius r, cut by a tilted plane) at `fps` for `duration` s, meshes at 64³.
+/// tube radius r, cut by a tilted plane) at `fps` for `duration` s, meshes at 64³, the arm
+/// placed automatically.
 pub fn scene_json(fps: f64, duration: f64, r: f64) -> String {
     let mut v: serde_json::Value = serde_json::from_str(TORUS).expect("the torus preset is JSON");
     v["fps"] = json!(fps);
     v["duration"] = json!(duration);
     v["params"]["r"] = json!(r);
     v["resolution"] = json!(64);
+    // The arm placed automatically, as the page does for a scene without one.
+    v.as_object_mut().expect("an object").remove("arm");
     v.to_string()
 }
 
