@@ -2,7 +2,7 @@
 // check compares data the page computed (window.__velocurve.state) before and after the edit.
 import { test, beforeEach } from 'node:test';
 import assert from 'node:assert/strict';
-import { pageState, revision, waitForRecompute, choosePreset, useBrowser } from './harness.mjs';
+import { pageState, revision, waitForRecompute, choosePreset, useBrowser, editAndWait } from './harness.mjs';
 
 let server, browser, page, errors;
 useBrowser((s) => ({ server, browser, page, errors } = s), { open: true });
@@ -11,12 +11,7 @@ beforeEach(async () => {
 });
 
 /** Do `action`, then wait for the recompute it triggers. */
-async function edit(action) {
-  const r = await revision(page);
-  await action();
-  await waitForRecompute(page, r);
-  return pageState(page);
-}
+const edit = (action) => editAndWait(page, action);
 
 const zs = (xyz) => xyz.filter((_, i) => i % 3 === 2);
 const maxDiff = (a, b) => Math.max(...a.map((x, i) => Math.abs(x - b[i])));

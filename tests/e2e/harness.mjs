@@ -146,6 +146,14 @@ export async function waitForRecompute(page, after, timeout = 30000) {
   );
 }
 
+/** Do `action` (an edit), wait for the recompute it triggers, and return the page state. */
+export async function editAndWait(page, action) {
+  const r = await revision(page);
+  await action();
+  await waitForRecompute(page, r);
+  return pageState(page);
+}
+
 /** Choose a preset scene in the page and wait until it is drawn. */
 export async function choosePreset(page, name) {
   const before = await revision(page);

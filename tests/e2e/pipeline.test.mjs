@@ -4,7 +4,7 @@
 // are typed arrays and numbers; the core's counted work comes with every bundle).
 import { test, beforeEach } from 'node:test';
 import assert from 'node:assert/strict';
-import { pageState, revision, waitForRecompute, choosePreset, useBrowser } from './harness.mjs';
+import { choosePreset, useBrowser, editAndWait } from './harness.mjs';
 
 let server, browser, page, errors;
 useBrowser((s) => ({ server, browser, page, errors } = s), { open: true });
@@ -12,12 +12,7 @@ beforeEach(async () => {
   await choosePreset(page, 'sphere-plane');
 });
 
-async function edit(action) {
-  const r = await revision(page);
-  await action();
-  await waitForRecompute(page, r);
-  return pageState(page);
-}
+const edit = (action) => editAndWait(page, action);
 
 /** stats = [compiles, samplingHessians, substeps, eq10Steps, traceHessians, traceReused]. */
 function checkCounted(st, what) {

@@ -7,17 +7,20 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { BVHLoader } from 'three/addons/loaders/BVHLoader.js';
-import { openPage, pageState, revision, waitForRecompute, choosePreset, useBrowser } from './harness.mjs';
+import {
+  openPage,
+  pageState,
+  revision,
+  waitForRecompute,
+  choosePreset,
+  useBrowser,
+  editAndWait,
+} from './harness.mjs';
 
 let server, browser;
 useBrowser((s) => ({ server, browser } = s));
 
-async function edit(page, action) {
-  const r = await revision(page);
-  await action();
-  await waitForRecompute(page, r);
-  return pageState(page);
-}
+const edit = editAndWait;
 
 async function downloadText(page, buttonName) {
   const [dl] = await Promise.all([
