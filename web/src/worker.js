@@ -15,6 +15,7 @@ import init, {
   ArmField,
   SpeedField,
   SingularField,
+  ErrorField,
 } from '../pkg/velocurve_wasm.js';
 
 /** Points of the speed curve sent for the editor and plots. */
@@ -26,6 +27,7 @@ const LAYOUT = {
   arm: { ...ArmField },
   speed: { ...SpeedField },
   singular: { ...SingularField },
+  errors: { ...ErrorField },
 };
 const METHOD_NAMES = {
   [Method.Exact]: 'exact',
@@ -142,6 +144,10 @@ function compute(core, { sceneJson, have }) {
     exact: b.method === Method.Exact ? null : b.exactPositions(),
     speed: b.speedCurve(SPEED_POINTS),
     errors: new Float64Array([b.maxResidual, b.maxPositionError, b.maxTimingError]),
+    frameErrors: b.frameErrors(),
+    bounds: b.bounds(),
+    boundsAuto: b.boundsAuto,
+    boundsClipped: b.boundsClipped,
     singular: b.singularPoints(),
     arm: b.armConfig(),
     stats: Array.from(b.stats()),

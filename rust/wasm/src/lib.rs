@@ -136,6 +136,16 @@ pub enum SingularField {
     Stride = 5,
 }
 
+/// Offsets into [`Bundle::frame_errors`], per frame of the velocity sequence: the method's
+/// position error |p − p_exact| and timing error (arc length to the exact sample).
+#[wasm_bindgen]
+#[derive(Clone, Copy, Debug)]
+pub enum ErrorField {
+    Position = 0,
+    Timing = 1,
+    Stride = 2,
+}
+
 /// The handle: the last solution (so that a speed edit reuses its trace) and the last meshes
 /// with their key.
 #[wasm_bindgen]
@@ -334,6 +344,25 @@ impl Bundle {
     #[wasm_bindgen(getter, js_name = maxTimingError)]
     pub fn max_timing_error(&self) -> f64 {
         self.sol.errors.max_timing_error
+    }
+
+    /// The method's errors against exact per frame, [`ErrorField`] layout (empty for exact).
+    #[wasm_bindgen(js_name = frameErrors)]
+    pub fn frame_errors(&self) -> Float64Array {
+        let v: Vec<f64> = self.sol.frame_errors.iter().flat_map(|e| [e.position, e.timing]).collect();
+        Float64Array::from(&v[..])
+    }
+
+    /// Whether the box was fitted to the curve (`"bounds": "auto"`).
+    #[wasm_bindgen(getter, js_name = boundsAuto)]
+    pub fn bounds_auto(&self) -> bool {
+        self.sol.scene.auto_bounds.is_some()
+    }
+
+    /// Whether an automatic box stopped at its size limit (the curve or the motion leaves it).
+    #[wasm_bindgen(getter, js_name = boundsClipped)]
+    pub fn bounds_clipped(&self) -> bool {
+        self.sol.scene.auto_bounds.is_some_and(|a| a.clipped)
     }
 
     /// Singular points crossed, [`SingularField`] layout.

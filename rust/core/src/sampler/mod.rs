@@ -345,31 +345,46 @@ pub struct MethodErrors {
     pub max_timing_error: f64,
 }
 
-/// Compare `method` samples with `exact` samples of the same scene, frame by frame (using the
-/// frames kept in the exact samples; no Hessian is evaluated).
-pub fn compare(curve: &Curve, method: &[Sample], exact: &[Sample], max_step: f64) -> MethodErrors {
+/// A method's error against exact at one frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FrameError {
+    /// |p_method − p_exact|.
+    pub position: f64,
+    /// The arc length along the curve from the exact sample to the method's sample projected
+    /// onto the curve: |s_reached − s(tₙ)|.
+    pub timing: f64,
+}
+
+/// The errors of `method` samples against the `exact` samples of the same scene, frame by frame
+/// (using the frames kept in the exact samples; no Hessian is evaluated).
+pub fn frame_errors(curve: &Curve, method: &[Sample], exact: &[Sample], max_step: f64) -> Vec<FrameError> {
     let m = Marcher::new(curve, max_step);
+    method
+        .iter()
+        .zip(exact)
+        .map(|(a, b)| {
+            let on = curve.project(a.p).map(|pr| pr.p).unwrap_or(a.p);
+            FrameError {
+                position: (a.p - b.p).length(),
+                timing: m.arc_between(b.p, b.k, b.frame.c, on).abs(),
+            }
+        })
+        .collect()
+}
+
+/// The readout of [`frame_errors`]: the largest residual, position and timing errors.
+pub fn summarize(method: &[Sample], errors: &[FrameError]) -> MethodErrors {
     let mut e = MethodErrors::default();
-    for (a, b) in method.iter().zip(exact) {
+    for (a, f) in method.iter().zip(errors) {
         e.max_residual = e.max_residual.max(a.residual);
-        e.max_position_error = e.max_position_error.max((a.p - b.p).length());
-        let on = curve.project(a.p).map(|pr| pr.p).unwrap_or(a.p);
-        let ds = m.arc_between(b.p, b.k, b.frame.c, on).abs();
-        e.max_timing_error = e.max_timing_error.max(ds);
+        e.max_position_error = e.max_position_error.max(f.position);
+        e.max_timing_error = e.max_timing_error.max(f.timing);
     }
     e
 }
 
-/// The readout of `sampling`'s method against the exact one: for `exact` itself only the max
-/// residual; otherwise [`compare`] with the exact sequence sampled alongside (`with_exact`).
-pub fn method_errors(curve: &Curve, sampling: &Sampling, max_step: f64) -> MethodErrors {
-    match &sampling.exact {
-        Some(exact) if sampling.method != Method::Exact => {
-            compare(curve, &sampling.velocity, exact, max_step)
-        }
-        _ => {
-            let max_residual = sampling.velocity.iter().map(|s| s.residual).fold(0.0, f64::max);
-            MethodErrors { max_residual, ..MethodErrors::default() }
-        }
-    }
+/// Compare `method` samples with `exact` samples of the same scene: [`summarize`] of
+/// [`frame_errors`].
+pub fn compare(curve: &Curve, method: &[Sample], exact: &[Sample], max_step: f64) -> MethodErrors {
+    summarize(method, &frame_errors(curve, method, exact, max_step))
 }

@@ -27,9 +27,9 @@
 //! | `fps` | in (0, 1000] |
 //! | `duration` | seconds, > 0; duration·fps at most [`MAX_FRAMES`] frames |
 //! | `method` | `"exact"`, `"taylor"` or `"taylor-projected"` |
-//! | `bounds` | `[[xmin, ymin, zmin], [xmax, ymax, zmax]]`, each min < max, at most 1e6 across |
+//! | `bounds` | `[[xmin, ymin, zmin], [xmax, ymax, zmax]]`, each min < max, at most 1e6 across; or `"auto"`: fitted to the curve the motion runs on ([`auto`]) |
 //! | `resolution` | an integer from 2 to [`crate::mesh::MAX_RESOLUTION`] |
-//! | `arm` | the arm (section 2.4 of the paper), see [`ArmConfig::from_json`]: `base`, `lengths` (required), `pole`, `pole_is_point`, `hand`, `hand_dir`, `limits` `{elbow, shoulder_cone, wrist_cone}`, `soft`, `rest_dir` |
+//! | `arm` | `"auto"` (the same as leaving it out: placed automatically), or the arm (section 2.4 of the paper), see [`ArmConfig::from_json`]: `base`, `lengths` (required), `pole`, `pole_is_point`, `hand`, `hand_dir`, `limits` `{elbow, shoulder_cone, wrist_cone}`, `soft`, `rest_dir` |
 //!
 //! # Errors
 //! Every error is a [`crate::Error`] whose [`field`](crate::Error::field) is the path of the
@@ -43,6 +43,7 @@
 //! ([`ArmConfig::from_json`], [`ArmConfig::to_json`]).
 
 mod arm;
+pub mod auto;
 mod fields;
 mod speed;
 #[cfg(test)]
@@ -85,6 +86,8 @@ pub struct Scene {
     pub duration: f64,
     pub method: Method,
     pub bounds: [DVec3; 2],
+    /// `Some` when `bounds` was `"auto"`: the box was fitted to the curve ([`auto::auto_bounds`]).
+    pub auto_bounds: Option<auto::AutoBox>,
     pub resolution: u32,
     /// The arm; `None` places it automatically ([`ArmConfig::auto`]).
     pub arm: Option<ArmConfig>,
@@ -229,16 +232,23 @@ impl Scene {
             })?,
             Some(v) => return Err(Error::at("method", format!("expected a string, got {}", type_name(v)))),
         };
+        let default_box = || {
+            let h = 1.5 * start.abs().max_element().max(1.0);
+            [DVec3::splat(-h), DVec3::splat(h)]
+        };
+        let wants_auto = m.get("bounds").is_some_and(|v| v.as_str() == Some("auto"));
         let bounds = match m.get("bounds") {
-            None => {
-                let h = 1.5 * start.abs().max_element().max(1.0);
-                [DVec3::splat(-h), DVec3::splat(h)]
-            }
+            None => default_box(),
+            // Fitted to the curve once it is compiled (below).
+            Some(Value::String(s)) if s == "auto" => default_box(),
             Some(v) => {
                 let a = v.as_array().filter(|a| a.len() == 2).ok_or_else(|| {
                     Error::at(
                         "bounds",
-                        format!("expected [[xmin, ymin, zmin], [xmax, ymax, zmax]], got {}", short(v)),
+                        format!(
+                            "expected \"auto\" or [[xmin, ymin, zmin], [xmax, ymax, zmax]], got {}",
+                            short(v)
+                        ),
                     )
                 })?;
                 let lo = vec3(&a[0], "bounds[0]")?;
@@ -266,10 +276,21 @@ impl Scene {
         };
         let arm = match m.get("arm") {
             None => None,
+            Some(Value::String(s)) if s == "auto" => None,
             Some(v) => Some(ArmConfig::from_json(v)?),
         };
         // Compiling reports expression errors now, and is done once per scene.
         let compiled = Compiled(compile(&g, &q, &params)?);
+        let (bounds, auto_bounds) = if wants_auto {
+            let reach = auto::reach(&speed, Timing { fps, duration });
+            match auto::auto_bounds(&compiled.0, start, reach) {
+                Ok((b, info)) => (b, Some(info)),
+                // The start is off the curve or singular: sampling says so, with the reason.
+                Err(_) => (bounds, Some(auto::AutoBox { closed: false, clipped: true })),
+            }
+        } else {
+            (bounds, None)
+        };
         Ok(Scene {
             g,
             q,
@@ -281,6 +302,7 @@ impl Scene {
             duration,
             method,
             bounds,
+            auto_bounds,
             resolution,
             arm,
             compiled,
@@ -309,7 +331,11 @@ impl Scene {
             "fps": self.fps,
             "duration": self.duration,
             "method": self.method.name(),
-            "bounds": [self.bounds[0].to_array(), self.bounds[1].to_array()],
+            "bounds": if self.auto_bounds.is_some() {
+                json!("auto")
+            } else {
+                json!([self.bounds[0].to_array(), self.bounds[1].to_array()])
+            },
             "resolution": self.resolution,
         });
         if let Some(arm) = &self.arm {

@@ -24,7 +24,9 @@ mod output;
 
 use crate::ik::{solve_sequence, ArmConfig, ArmPose, Target};
 use crate::mesh::{Mesh, Mesher};
-use crate::sampler::{method_errors, sample, Method, MethodErrors, Sample, SampleSpec, Sampling};
+use crate::sampler::{
+    frame_errors, sample, summarize, FrameError, Method, MethodErrors, Sample, SampleSpec, Sampling,
+};
 use crate::scene::Scene;
 use crate::surface::eval_counts;
 use crate::trace::{trace_scene, Polyline};
@@ -101,7 +103,9 @@ pub struct Solution {
     /// The sequences: velocity (the scene's method), linear, the exact reference when the
     /// method is not exact, and the singular points crossed.
     pub sampling: Sampling,
-    /// The method against exact.
+    /// The method against exact, per frame of the velocity sequence (empty for exact).
+    pub frame_errors: Vec<FrameError>,
+    /// The method against exact: the largest residual, and the largest of `frame_errors`.
     pub errors: MethodErrors,
     pub arm: ArmSequences,
     /// The traced components inside the box; index 0 is the one through the start.
@@ -166,7 +170,16 @@ impl Scene {
             true,
         )?;
         let c2 = eval_counts();
-        let errors = method_errors(curve, &sampling, self.max_step());
+        let per_frame = match &sampling.exact {
+            Some(exact) => frame_errors(curve, &sampling.velocity, exact, self.max_step()),
+            None => Vec::new(),
+        };
+        let errors = if per_frame.is_empty() {
+            let max_residual = sampling.velocity.iter().map(|s| s.residual).fold(0.0, f64::max);
+            MethodErrors { max_residual, ..MethodErrors::default() }
+        } else {
+            summarize(&sampling.velocity, &per_frame)
+        };
         let arm = arm_poses(self, &sampling.velocity, &sampling.linear);
         let c3 = eval_counts();
         let reuse = previous.filter(|p| p.scene.trace_key() == self.trace_key());
@@ -186,7 +199,15 @@ impl Scene {
             trace_reused: reuse.is_some(),
         };
         debug_assert_eq!(c3.hessians, c2.hessians, "errors and arm must not evaluate Hessians");
-        Ok(Solution { scene: self.clone(), sampling, errors, arm, components, stats })
+        Ok(Solution {
+            scene: self.clone(),
+            sampling,
+            frame_errors: per_frame,
+            errors,
+            arm,
+            components,
+            stats,
+        })
     }
 }
 
