@@ -94,7 +94,7 @@ pub fn auto_bounds(curve: &Curve, start: DVec3, reach: f64) -> Result<([DVec3; 2
     let p0 = curve.project(start).map_err(|e| Error::at("start", e))?.p;
     let reach = if reach.is_finite() { reach } else { 0.0 };
     let horizon = reach.max(AUTO_HORIZON * p0.abs().max_element().max(0.5));
-    let mut half = DVec3::splat(reach.max(0.5 * p0.abs().max_element()).max(0.5).min(AUTO_MAX_HALF));
+    let mut half = DVec3::splat(reach.max(0.5 * p0.abs().max_element()).clamp(0.5, AUTO_MAX_HALF));
     let mut centre = p0;
     let mut result = None;
     for _ in 0..=AUTO_GROWTHS {
