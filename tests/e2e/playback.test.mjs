@@ -46,19 +46,14 @@ test('arrow keys step one frame, Space plays and pauses', async () => {
   assert.equal((await pageState(page)).playing, true);
   await page.keyboard.press('Space');
   assert.equal((await pageState(page)).playing, false);
-  // With a button focused (here Step forward, just clicked), Space still means play/pause and
-  // does not press the button as well.
+  // With a button focused (here Step forward, just clicked), Space presses that button, as on
+  // any control (issue #11): one more frame, and playback is not toggled.
   const forward = page.getByRole('button', { name: 'Step forward' });
   await forward.click();
-  await forward.evaluate((el) => {
-    window.__clicks = 0;
-    el.addEventListener('click', () => window.__clicks++);
-  });
+  const before = await frame();
   await page.keyboard.press('Space');
-  assert.equal((await pageState(page)).playing, true);
-  await page.keyboard.press('Space');
-  assert.equal((await pageState(page)).playing, false);
-  assert.equal(await page.evaluate(() => window.__clicks), 0, 'the focused button was not pressed');
+  assert.equal(await frame(), before + 1, 'Space pressed the focused button');
+  assert.equal((await pageState(page)).playing, false, 'and did not start playback');
 });
 
 test('keys typed into a field do not drive the timeline', async () => {

@@ -35,7 +35,11 @@ test('a reload, and a new visitor with the link, get the scene back from the URL
   await choosePreset(page, 'sphere-plane');
   const st = await edit(page, () => page.getByLabel('q(x, y, z)', { exact: true }).fill('z - 0.3'));
   const url = page.url();
-  assert.match(url, /#scene=[A-Za-z0-9_-]+$/, 'the scene is in the hash');
+  assert.match(
+    url,
+    /#scene=[A-Za-z0-9_-]+(&view=[A-Za-z0-9_-]+)?$/,
+    'the scene (and the view) is in the hash',
+  );
 
   await page.reload();
   await page.waitForSelector('body[data-ready="true"]');

@@ -1,6 +1,7 @@
-// Composes the page. The scene being edited (the draft) goes to the worker on every edit; each
-// answer (a bundle with everything computed) is drawn once, then playback only moves what is
-// already there. State lives in the URL hash and localStorage (state.js).
+// Composes the page. The scene being edited (the draft, session.js) goes to the worker on every
+// edit; each answer (a bundle with everything computed) is drawn once, then playback only moves
+// what is already there. The scene lives in the URL hash and localStorage (state.js), with the
+// view (camera, frame, display settings, preset, which of box and arm the user set).
 import * as THREE from 'three';
 import GUI from 'lil-gui';
 import { createClient } from './client.js';
@@ -13,8 +14,10 @@ import { createSpeedEditor } from './speedEditor.js';
 import { createPlots } from './plots.js';
 import { createTimeline } from './timeline.js';
 import { createPanel } from './panel.js';
+import { createSession } from './session.js';
+import { numberOrText } from './fields.js';
 import { PRESETS, DEFAULT_PRESET, presetScene } from './presets.js';
-import { readHash, writeHash, loadSaved, saveValid, saveDraft, sceneText } from './state.js';
+import { readHash, writeHash, loadSaved, saveView, sceneText } from './state.js';
 import { download, onFilePicked } from './files.js';
 
 const $ = (id) => document.getElementById(id);
@@ -51,21 +54,39 @@ async function main() {
     createArm(views.scene, LAYER_VELOCITY, COLORS.velocity),
   ];
   const overlay = createOverlay(views.scene, $('math'));
-  const plots = createPlots($('plot-v'), $('plot-ds'));
+  const plots = createPlots($('plot-v'), $('plot-ds'), $('plot-err'));
 
-  let draft = null; // the scene as edited (may be invalid)
-  let valid = null; // the last scene the core accepted (normalised)
   let current = null; // the bundle drawn
-  let currentText = null; // the scene text that bundle was solved from (for the exports)
-  let revision = 0;
+  let preset = ''; // the preset shown unchanged, '' for a custom scene
   const drawn = { meshKey: null, traceKey: null };
 
   const panel = createPanel($('side'), {
     presets: PRESETS,
-    onEdit: (change) => edit(change),
-    onPreset: (name) => load(presetScene(name), { reframe: true }),
+    onEdit: (change, opts) => {
+      preset = '';
+      session.edit(change, opts);
+    },
+    onPreset: (name) => loadPreset(name),
+    onLock: (kind, locked) => {
+      session.locks[kind] = locked;
+      saveViewSoon();
+    },
+    onFit: () => current && frameCamera(current),
   });
-  const editor = createSpeedEditor($('speed'), { onChange: (speed) => edit((d) => (d.speed = speed)) });
+  const session = createSession({
+    client,
+    panel,
+    alertEl: $('error'),
+    drawn,
+    onDrawn: (b, { reframe }) => draw(b, reframe),
+    onError: () => {},
+  });
+  const editor = createSpeedEditor($('speed'), {
+    onChange: (speed) => {
+      preset = '';
+      session.edit((d) => (d.speed = speed));
+    },
+  });
 
   function onFrame(n) {
     views.invalidate();
@@ -76,57 +97,70 @@ async function main() {
     const t = current ? current.velocity.t[Math.min(n, current.velocity.t.length - 1)] : 0;
     plots.setTime(t);
     editor.setTime(t);
+    saveViewSoon();
   }
   const timeline = createTimeline($('timeline'), {
     onFrame,
-    onTiming: (t) => edit((d) => Object.assign(d, t)),
+    onTiming: (key, text) => {
+      preset = '';
+      session.edit((d) => (d[key] = numberOrText(text)));
+    },
   });
 
-  // ---- recompute -------------------------------------------------------------------------
-  function edit(change) {
-    if (!draft) return;
-    const d = structuredClone(draft);
-    change(d);
-    draft = d;
-    panel.setPreset('');
-    panel.render(draft);
-    submit();
+  function loadPreset(name) {
+    const p = PRESETS.find((x) => x.name === name);
+    return session.load(presetScene(name), { reframe: true }).then((res) => {
+      if (res.bundle) {
+        preset = name;
+        panel.setPreset(name, p?.note ?? '');
+        saveViewSoon();
+      }
+      return res;
+    });
   }
 
-  /** Send the draft to the worker; draw the answer unless a newer edit superseded it.
-   * Resolves the client's answer ({bundle} | {error} | {stale}). */
-  async function submit({ reframe = false, keepDraft = true } = {}) {
-    const sent = draft;
-    const res = await client.compute(sceneText(sent), () => drawn);
-    if (res.stale) return res;
-    revision++;
-    if (res.error !== undefined) {
-      panel.showError(res.error, res.field);
-      if (keepDraft && valid) saveDraft(sent, valid);
-    } else {
-      panel.showError('');
-      currentText = sceneText(sent);
-      draw(res.bundle, reframe);
-      valid = res.bundle.scene;
-      draft = structuredClone(valid);
-      panel.render(draft);
-      saveValid(valid);
-      writeHash(valid);
-    }
-    body.dataset.revision = String(revision);
-    return res;
+  // ---- the view: camera, frame, display, preset, locks (share links and reloads) ------------
+  const viewState = () => ({
+    camera: views.getView(),
+    frame: timeline.frame,
+    display: { ...display },
+    preset,
+    locks: { ...session.locks },
+  });
+  let viewTimer = 0;
+  function saveViewSoon() {
+    clearTimeout(viewTimer);
+    viewTimer = setTimeout(() => {
+      if (!session.valid) return;
+      const v = viewState();
+      saveView(v);
+      writeHash(session.valid, v);
+    }, 250);
   }
+  views.controls.addEventListener('end', saveViewSoon);
+  $('gl').addEventListener('keyup', saveViewSoon);
 
-  /** Replace the draft with a whole scene (preset, import, start-up). */
-  function load(scene, opts = {}) {
-    draft = scene;
-    try {
-      panel.render(draft);
-    } catch (e) {
-      // A hostile scene may not even fill the form; the core still says what is wrong with it.
-      console.warn('velocurve: could not show the scene in the form:', e);
+  /** Apply a saved view: display settings now; camera and frame once a scene is drawn. */
+  function applyView(v) {
+    if (!v) return false;
+    if (v.display && typeof v.display === 'object') {
+      for (const k of Object.keys(display)) {
+        if (k === 'resolution') continue;
+        if (typeof v.display[k] === typeof display[k]) display[k] = v.display[k];
+      }
+      applyDisplay();
     }
-    return submit(opts);
+    if (v.locks) {
+      session.locks.bounds = Boolean(v.locks.bounds);
+      session.locks.arm = Boolean(v.locks.arm);
+    }
+    const p = PRESETS.find((x) => x.name === v.preset);
+    if (p && sceneText(session.draft) === sceneText(session.valid)) {
+      preset = p.name;
+      panel.setPreset(p.name, p.note);
+    }
+    if (Number.isInteger(v.frame)) timeline.setFrame(v.frame);
+    return views.setView(v.camera);
   }
 
   // ---- drawing a bundle ------------------------------------------------------------------
@@ -145,12 +179,13 @@ async function main() {
       b.components = b.trace.components;
       drawn.traceKey = b.traceKey;
     }
-    const lo = s.bounds[0];
-    const hi = s.bounds[1];
-    const R = 0.5 * Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+    const [x0, y0, z0, x1, y1, z1] = b.bounds;
+    const R = 0.5 * Math.hypot(x1 - x0, y1 - y0, z1 - z0);
     b.radius = R;
     placeMarkers(b);
-    objects.setPoints(b.singular, s.start, R * 0.025);
+    // The start marker: where the motion starts, the typed point projected onto the curve.
+    const start = b.velocity.positions.subarray(0, 3);
+    objects.setPoints(b.singular, start, R * 0.025);
     for (const [i, name] of [
       [0, 'linear'],
       [1, 'velocity'],
@@ -162,9 +197,32 @@ async function main() {
     editor.setProfile(s.speed, s.duration);
     editor.setCurve(b.speed, s.duration);
     panel.showErrors(b.method, b.errors);
-    $('btn-bvh').disabled = !b.hasBvh;
-    $('btn-bvh').title = b.hasBvh ? '' : 'needs bvh() from the core (not in this build)';
-    const sing = b.singular.length / layout.singular.Stride;
+    panel.showSolved({
+      bounds: b.bounds,
+      boundsAuto: b.boundsAuto,
+      boundsClipped: b.boundsClipped,
+      arm: b.arm,
+      start,
+      locks: session.locks,
+      draft: session.draft,
+    });
+    showStatus(b);
+    showBoxWarning(b);
+    display.resolution = s.resolution;
+    gui.controllersRecursive().forEach((c) => c.updateDisplay());
+    const boundsKey = String(Array.from(b.bounds));
+    if (reframe || boundsKey !== lastBounds) frameCamera(b);
+    lastBounds = boundsKey;
+    timeline.setTiming(b.count, s.fps, s.duration);
+    timeline.showTiming(session.draft.fps, session.draft.duration);
+    onFrame(timeline.frame);
+    // The share link follows every drawn scene at once (a reload right after an edit keeps it).
+    writeHash(session.valid, viewState());
+  }
+
+  function showStatus(b) {
+    const S = layout.singular;
+    const sing = b.singular.length / S.Stride;
     const missV = countUnreached(b.velocity.arm);
     const missL = countUnreached(b.linear.arm);
     const armText = !b.velocity.arm
@@ -176,13 +234,27 @@ async function main() {
       `${b.count} samples per sequence · method ${b.method} · arc length ${b.length.toFixed(4)}` +
       (sing ? ` · ${sing} singular point${sing > 1 ? 's' : ''} crossed` : '') +
       armText;
-    display.resolution = s.resolution;
-    gui.controllersRecursive().forEach((c) => c.updateDisplay());
-    const boundsKey = JSON.stringify(s.bounds);
-    if (reframe || boundsKey !== lastBounds) frameCamera(b);
-    lastBounds = boundsKey;
-    timeline.setTiming(b.count, s.fps, s.duration);
-    onFrame(timeline.frame);
+  }
+
+  /** Say so when samples lie outside the box (or an automatic box hit its size limit). */
+  function showBoxWarning(b) {
+    const [x0, y0, z0, x1, y1, z1] = b.bounds;
+    const eps = 1e-9 * b.radius;
+    let out = 0;
+    for (const p of [b.velocity.positions, b.linear.positions]) {
+      for (let i = 0; i + 2 < p.length; i += 3) {
+        const [x, y, z] = [p[i], p[i + 1], p[i + 2]];
+        if (x < x0 - eps || x > x1 + eps || y < y0 - eps || y > y1 + eps || z < z0 - eps || z > z1 + eps)
+          out++;
+      }
+    }
+    const el = $('box-warning');
+    el.textContent = out
+      ? `${out} samples lie outside the box: tick Box → Auto, or make the box larger.`
+      : b.boundsClipped
+        ? 'The curve leaves the box: the automatic box stopped at its size limit.'
+        : '';
+    el.hidden = !el.textContent;
   }
 
   function countUnreached(arm) {
@@ -207,6 +279,7 @@ async function main() {
     const r = Math.min(Math.max(step * 0.2, b.radius * 0.005), b.radius * 0.02) * display.markerSize;
     objects.setMarkers('linear', b.linear.positions, r, unreachedMask(b.linear.arm, b.count));
     objects.setMarkers('velocity', b.velocity.positions, r, unreachedMask(b.velocity.arm, b.count));
+    objects.setGhosts(b.exact, r * 1.25);
   }
 
   /** Fit the camera to what matters: the curve inside the bounds, the samples, the arm. */
@@ -227,24 +300,35 @@ async function main() {
       const withArm = [...arrays, arm.filter((_, i) => i % A.Stride < A.Reached)];
       if (size(withArm) <= 1.6 * size(arrays)) arrays.splice(0, arrays.length, ...withArm);
     }
-    if (!views.fitPoints(arrays)) views.frame(b.scene.bounds);
+    if (!views.fitPoints(arrays)) {
+      const [x0, y0, z0, x1, y1, z1] = b.bounds;
+      views.frame([
+        [x0, y0, z0],
+        [x1, y1, z1],
+      ]);
+    }
+    saveViewSoon();
   }
 
   // ---- lil-gui: display toggles and the mesh resolution -------------------------------------
   const gui = new GUI({ container: $('gui'), title: 'Display', width: 320 });
-  gui.onChange(() => views.invalidate());
+  gui.onChange(() => {
+    views.invalidate();
+    saveViewSoon();
+  });
   gui
     .add(display, 'resolution', 8, 160, 1)
     .name('mesh resolution')
-    .onFinishChange((r) => edit((d) => (d.resolution = r)));
+    .onFinishChange((r) => session.edit((d) => (d.resolution = r)));
   // Toggles that only set the objects' display flag of the same name.
-  for (const [key, label, ...range] of [
+  const OBJECT_TOGGLES = [
     ['surfaceG', 'surface g'],
     ['surfaceQ', 'surface q'],
     ['opacity', 'surface opacity', 0.05, 1, 0.01],
     ['otherComponents', 'other components'],
     ['markers', 'sample markers'],
-  ]) {
+  ];
+  for (const [key, label, ...range] of OBJECT_TOGGLES) {
     gui
       .add(display, key, ...range)
       .name(label)
@@ -271,6 +355,15 @@ async function main() {
       overlay.enabled = v;
       onFrame(timeline.frame);
     });
+  /** Push `display` into the objects (after a saved view set it). */
+  function applyDisplay() {
+    for (const [key] of OBJECT_TOGGLES) objects.display[key] = display[key];
+    arms.forEach((a) => (a.enabled = display.arm));
+    overlay.enabled = display.arrows;
+    if (current) placeMarkers(current);
+    gui.controllersRecursive().forEach((c) => c.updateDisplay());
+    views.invalidate();
+  }
 
   $('math').addEventListener('toggle', () => onFrame(timeline.frame));
 
@@ -292,7 +385,8 @@ async function main() {
     const hit = raycaster.intersectObjects(objects.pickables(), false)[0];
     if (!hit) return;
     const p = hit.point;
-    edit((d) => (d.start = [p.x, p.y, p.z].map((x) => +x.toPrecision(12))));
+    preset = '';
+    session.edit((d) => (d.start = [p.x, p.y, p.z].map((x) => +x.toPrecision(12))));
   });
 
   // ---- files, share link ---------------------------------------------------------------------
@@ -302,7 +396,8 @@ async function main() {
     el.hidden = !msg;
   }
   $('btn-export').addEventListener('click', () => {
-    if (valid) download('velocurve-scene.json', JSON.stringify(valid, null, 2) + '\n', 'application/json');
+    const v = session.valid;
+    if (v) download('velocurve-scene.json', JSON.stringify(v, null, 2) + '\n', 'application/json');
   });
   $('btn-import').addEventListener('click', () => $('file-import').click());
   onFilePicked(
@@ -312,33 +407,29 @@ async function main() {
       try {
         scene = JSON.parse(text);
       } catch (e) {
-        panel.showError(`scene: invalid JSON in ${name}: ${e.message}`, 'scene');
+        session.fail(`scene: invalid JSON in ${name}: ${e.message}`);
         return;
       }
       notice(`Imported ${name}.`);
-      load(scene, { reframe: true });
+      preset = '';
+      session.load(scene, { reframe: true }).then(() => panel.setPreset(''));
     },
-    (e) => panel.showError(`scene: ${e.message}`, 'scene'),
+    (e) => session.fail(`scene: ${e.message}`),
   );
-  $('btn-csv').addEventListener('click', async () => {
+  async function exportText(type, name, mime, extra) {
     if (!current) return;
     try {
-      download('velocurve-samples.csv', await client.exportText('csv', currentText), 'text/csv');
+      download(name, await client.exportText(type, session.text, extra), mime);
     } catch (e) {
-      notice(`CSV export failed: ${e.message}`);
+      notice(`${type.toUpperCase()} export failed: ${e.message}`);
     }
-  });
-  $('btn-bvh').addEventListener('click', async () => {
-    if (!current) return;
-    try {
-      const text = await client.exportText('bvh', currentText, { sequence: 'velocity' });
-      download('velocurve-velocity.bvh', text, 'text/plain');
-    } catch (e) {
-      notice(`BVH export failed: ${e.message}`);
-    }
-  });
+  }
+  $('btn-csv').addEventListener('click', () => exportText('csv', 'velocurve-samples.csv', 'text/csv'));
+  $('btn-bvh').addEventListener('click', () =>
+    exportText('bvh', 'velocurve-velocity.bvh', 'text/plain', { sequence: 'velocity' }),
+  );
   $('btn-share').addEventListener('click', async () => {
-    if (valid) writeHash(valid);
+    if (session.valid) writeHash(session.valid, viewState());
     const url = location.href;
     try {
       await navigator.clipboard.writeText(url);
@@ -353,16 +444,19 @@ async function main() {
     value: Object.freeze({
       get state() {
         return {
-          revision,
+          revision: session.revision,
           busy: client.busy,
           error: $('error').hidden ? '' : $('error').textContent,
-          scene: valid && structuredClone(valid),
-          draft: draft && structuredClone(draft),
+          scene: session.valid && structuredClone(session.valid),
+          draft: session.draft && structuredClone(session.draft),
           count: current?.count ?? 0,
           frame: timeline.frame,
           playing: timeline.playing,
           linear: current ? Array.from(current.linear.positions) : [],
           velocity: current ? Array.from(current.velocity.positions) : [],
+          exact: current?.exact ? Array.from(current.exact) : null,
+          bounds: current ? Array.from(current.bounds) : [],
+          boundsAuto: Boolean(current?.boundsAuto),
           components: current?.components?.length ?? 0,
           hasArm: Boolean(current?.velocity.arm),
           arm: {
@@ -373,6 +467,8 @@ async function main() {
           knots: editor.knotClientPositions(),
           calls: current?.calls ? { ...current.calls } : null,
           stats: current?.stats ? [...current.stats] : null,
+          preset,
+          view: viewState(),
         };
       },
       /** Every string in the last bundle outside its `scene` object, with its path: the core
@@ -383,7 +479,7 @@ async function main() {
           if (typeof v === 'string') out.push([path, v]);
           else if (v && typeof v === 'object' && !ArrayBuffer.isView(v))
             for (const [k, x] of Object.entries(v))
-              if (!(path === '' && k === 'scene')) walk(x, `${path}.${k}`);
+              if (!(path === '' && ['scene', 'arm'].includes(k))) walk(x, `${path}.${k}`);
         };
         walk(current, '');
         return out;
@@ -402,27 +498,40 @@ async function main() {
   async function start() {
     const fromHash = readHash();
     const saved = loadSaved();
-    const fallback = () => saved.scene ?? presetScene(DEFAULT_PRESET);
     let res;
+    let view = null;
     if (fromHash?.scene) {
-      res = await load(fromHash.scene, { reframe: true, keepDraft: false });
+      res = await session.load(fromHash.scene, { reframe: true });
+      view = fromHash.view;
       if (res.error !== undefined) {
         notice(`This share link's scene is not valid (${res.error}); showing your last saved scene instead.`);
-        res = await load(fallback(), { reframe: true, keepDraft: false });
+        res = null;
+        view = null;
       }
-    } else {
-      if (fromHash?.error)
-        notice(`This share link is broken: ${fromHash.error}; showing your last saved scene.`);
-      res = await load(fallback(), { reframe: true, keepDraft: false });
+    } else if (fromHash?.error) {
+      notice(`This share link is broken: ${fromHash.error}; showing your last saved scene.`);
     }
-    if (res.error !== undefined)
-      res = await load(presetScene(DEFAULT_PRESET), { reframe: true, keepDraft: false });
-    // An edit that did not compile yet (e.g. a half-typed expression) comes back as it was.
-    if (valid && saved.draft && saved.draftBase === sceneText(valid)) {
-      const d = saved.draft;
-      const changed = sceneText(d) !== sceneText(valid);
-      if (changed) await load(d);
+    if (!res && saved.scene) {
+      res = await session.load(saved.scene, { reframe: true });
+      view = saved.view;
+      if (res.error !== undefined) res = null;
     }
+    if (!res) {
+      res = await loadPreset(DEFAULT_PRESET);
+      view = null;
+    }
+    // An edit that did not compile yet (e.g. a half-typed expression, fps 2000) comes back as
+    // it was typed, with its errors at their fields.
+    const valid = session.valid;
+    if (
+      valid &&
+      saved.draft &&
+      saved.draftBase === sceneText(valid) &&
+      sceneText(saved.draft) !== sceneText(valid)
+    ) {
+      await session.load(saved.draft, { revert: true, keepLocks: true });
+    }
+    if (view) applyView(view);
     // Performance marks read by the benchmark (bench/page.mjs): the first rendered frame, and the
     // main-thread time of every animation frame.
     let first = true;

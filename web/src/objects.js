@@ -1,6 +1,7 @@
 // The scene's drawable objects: both surfaces, the traced curve, the sample markers of each
 // sequence (linear markers only in the left view, velocity markers only in the right one), the
-// start point and the singular points. Buffers grow when a scene needs more room and are
+// start point and the singular points, and — when the method is a Taylor one — the exact samples
+// as ghosts in the velocity view. Buffers grow when a scene needs more room and are
 // otherwise updated in place; a frame change touches two marker instances and nothing else.
 import * as THREE from 'three';
 import { LAYER_LINEAR, LAYER_VELOCITY } from './views.js';
@@ -121,6 +122,36 @@ export function createObjects(scene) {
     seq[name] = { xyz: new Float64Array(0), unreached: null, current: -1 };
   }
   let radius = 0.01;
+
+  // The exact samples, as faint rings of the velocity view, when the method is not exact.
+  const ghostMat = new THREE.MeshBasicMaterial({
+    color: 0xffffff,
+    transparent: true,
+    opacity: 0.35,
+    depthWrite: false,
+  });
+  let ghosts = markerMesh(new THREE.SphereGeometry(1, 10, 6), ghostMat, 256, LAYER_VELOCITY);
+  ghosts.count = 0;
+  scene.add(ghosts);
+
+  /** Ghost markers at `xyz` (the exact samples), or none when `xyz` is null. */
+  function setGhosts(xyz, r) {
+    const n = xyz ? xyz.length / 3 : 0;
+    if (ghosts.instanceMatrix.count < n) {
+      const bigger = markerMesh(ghosts.geometry, ghostMat, Math.max(n, 2 * ghosts.instanceMatrix.count), 0);
+      bigger.layers.mask = ghosts.layers.mask;
+      scene.add(bigger);
+      scene.remove(ghosts);
+      ghosts.dispose();
+      ghosts = bigger;
+    }
+    for (let i = 0; i < n; i++) {
+      m4.makeScale(r, r, r).setPosition(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+      ghosts.setMatrixAt(i, m4);
+    }
+    ghosts.count = n;
+    ghosts.instanceMatrix.needsUpdate = true;
+  }
 
   const singular = new THREE.InstancedMesh(
     new THREE.OctahedronGeometry(1),
@@ -251,5 +282,16 @@ export function createObjects(scene) {
     },
   };
 
-  return { surfaces, setSurface, setCurves, setMarkers, setCurrent, setPoints, pickables, display, markers };
+  return {
+    surfaces,
+    setSurface,
+    setCurves,
+    setMarkers,
+    setGhosts,
+    setCurrent,
+    setPoints,
+    pickables,
+    display,
+    markers,
+  };
 }

@@ -1,7 +1,10 @@
-// The scene panel: preset, the expressions g and q, named parameters (sliders, add/remove),
-// start point, Reverse, Method, the error readout of the chosen method and the inline error
-// (role="alert") with the core's one-line message. Plain labelled HTML; every edit calls
-// onEdit(change), where change(draft) mutates a copy of the draft scene.
+// The scene panel: preset (with its "what to notice" line), the expressions g and q, named
+// parameters (sliders, add/remove), the start point, Reverse, Method and its error readout, the
+// Box and the Arm (Auto, or typed values) and Fit view. Plain labelled HTML; every edit calls
+// onEdit(change, {curve}), where change(draft) mutates a copy of the draft scene and `curve`
+// says the edit changes the curve (g, q, a parameter), which re-fits an automatic box and arm.
+// Errors are shown by fields.js at each input's data-field.
+import { numberOrText } from './fields.js';
 
 const NAME_RE = /^[A-Za-z_][A-Za-z0-9_]*$/;
 
@@ -12,8 +15,9 @@ function rangeFor(v) {
 }
 
 const fmt = (x) => (Math.abs(x) !== 0 && Math.abs(x) < 1e-3 ? x.toExponential(2) : x.toPrecision(3));
+const show = (x) => (typeof x === 'number' ? String(+x.toPrecision(6)) : String(x ?? ''));
 
-export function createPanel(root, { onEdit, onPreset, presets }) {
+export function createPanel(root, { onEdit, onPreset, onLock, onFit, presets }) {
   const $ = (sel) => root.querySelector(sel);
   const gIn = $('#in-g');
   const qIn = $('#in-q');
@@ -22,10 +26,18 @@ export function createPanel(root, { onEdit, onPreset, presets }) {
   const addBtn = $('#add-param');
   const reverse = $('#in-reverse');
   const method = $('#in-method');
-  const start = $('#start-readout');
-  const alert = $('#error');
+  const startIn = $('#in-start');
+  const startOut = $('#start-readout');
   const readout = $('#errors-readout');
   const presetSel = $('#in-preset');
+  const presetNote = $('#preset-note');
+  const boxAuto = $('#box-auto');
+  const boxIns = [...root.querySelectorAll('[data-box]')];
+  const boxNote = $('#box-note');
+  const armAuto = $('#arm-auto');
+  const armIns = [...root.querySelectorAll('[data-arm]')];
+  const armNote = $('#arm-note');
+  const curve = { curve: true };
 
   for (const p of presets) presetSel.add(new Option(p.label, p.name));
   presetSel.value = '';
@@ -33,24 +45,29 @@ export function createPanel(root, { onEdit, onPreset, presets }) {
     if (presetSel.value) onPreset(presetSel.value);
   });
 
-  gIn.addEventListener('input', () => onEdit((d) => (d.surfaces = { ...d.surfaces, g: gIn.value })));
-  qIn.addEventListener('input', () => onEdit((d) => (d.surfaces = { ...d.surfaces, q: qIn.value })));
+  gIn.addEventListener('input', () => onEdit((d) => (d.surfaces = { ...d.surfaces, g: gIn.value }), curve));
+  qIn.addEventListener('input', () => onEdit((d) => (d.surfaces = { ...d.surfaces, q: qIn.value }), curve));
   reverse.addEventListener('change', () => onEdit((d) => (d.reverse = reverse.checked)));
   method.addEventListener('change', () => onEdit((d) => (d.method = method.value)));
+  startIn.addEventListener('change', () =>
+    onEdit((d) => {
+      const parts = startIn.value.split(/[\s,;]+/).filter(Boolean);
+      d.start = parts.length === 3 ? parts.map(numberOrText) : startIn.value;
+    }),
+  );
+  $('#btn-fit').addEventListener('click', () => onFit());
 
   function addParam() {
     const name = newName.value.trim();
     if (!NAME_RE.test(name)) {
-      showError(
-        `params: '${name}' is not a parameter name (a letter, then letters, digits or '_')`,
-        'params',
-      );
+      // The core would say the same of the scene file; say it here, where the name is typed.
+      onEdit((d) => (d.params = { ...(d.params ?? {}), [name]: 1 }), curve);
       return;
     }
     newName.value = '';
     onEdit((d) => {
       d.params = { ...(d.params ?? {}), [name]: d.params?.[name] ?? 1 };
-    });
+    }, curve);
   }
   addBtn.addEventListener('click', addParam);
   newName.addEventListener('keydown', (e) => {
@@ -60,12 +77,13 @@ export function createPanel(root, { onEdit, onPreset, presets }) {
     }
   });
 
-  const rows = new Map(); // name → {row, range, number}
+  const rows = new Map(); // name → {row, range, number, setRange}
 
   function paramRow(name, value) {
     const row = document.createElement('div');
     row.className = 'param';
     const id = `param-${name}`;
+    const key = `params.${name}`;
     const label = document.createElement('label');
     label.htmlFor = id;
     label.textContent = name;
@@ -74,43 +92,89 @@ export function createPanel(root, { onEdit, onPreset, presets }) {
     range.id = id;
     range.step = 'any';
     const number = document.createElement('input');
-    number.type = 'number';
-    number.step = 'any';
+    number.inputMode = 'decimal';
     number.setAttribute('aria-label', `${name} value`);
     const del = document.createElement('button');
     del.type = 'button';
     del.className = 'icon';
     del.textContent = '×';
     del.setAttribute('aria-label', `Remove parameter ${name}`);
-    row.append(label, range, number, del);
+    const err = document.createElement('p');
+    err.className = 'field-error';
+    err.id = `err-${key}`;
+    err.dataset.for = key;
+    err.hidden = true;
+    for (const el of [range, number]) {
+      el.dataset.field = key;
+      el.setAttribute('aria-describedby', err.id);
+    }
+    row.append(label, range, number, del, err);
     const setRange = (v) => {
       const [lo, hi] = rangeFor(v);
       range.min = String(lo);
       range.max = String(hi);
       range.value = String(v);
     };
-    setRange(value);
-    number.value = String(value);
+    if (typeof value === 'number') setRange(value);
+    number.value = show(value);
     range.addEventListener('input', () => {
       const v = parseFloat(range.value);
       number.value = String(+v.toPrecision(6));
-      onEdit((d) => (d.params[name] = +v.toPrecision(12)));
+      onEdit((d) => (d.params[name] = +v.toPrecision(12)), curve);
     });
     number.addEventListener('input', () => {
-      const v = parseFloat(number.value);
-      if (!Number.isFinite(v)) return;
-      if (v < parseFloat(range.min) || v > parseFloat(range.max)) setRange(v);
-      else range.value = String(v);
-      onEdit((d) => (d.params[name] = v));
+      const v = numberOrText(number.value);
+      if (typeof v === 'number') {
+        if (v < parseFloat(range.min) || v > parseFloat(range.max)) setRange(v);
+        else range.value = String(v);
+      }
+      onEdit((d) => (d.params[name] = v), curve);
     });
     del.addEventListener('click', () =>
       onEdit((d) => {
         const p = { ...d.params };
         delete p[name];
         d.params = p;
-      }),
+      }, curve),
     );
     return { row, range, number, setRange };
+  }
+
+  // ---- box and arm: Auto, or the values typed (locked) ----------------------------------------
+  boxAuto.addEventListener('change', () => {
+    onLock('bounds', !boxAuto.checked);
+    onEdit((d) => (d.bounds = boxAuto.checked ? 'auto' : boxFromInputs()));
+  });
+  const boxFromInputs = () => {
+    const v = boxIns.map((i) => numberOrText(i.value));
+    return [v.slice(0, 3), v.slice(3, 6)];
+  };
+  for (const i of boxIns) {
+    i.addEventListener('change', () => {
+      onLock('bounds', true);
+      onEdit((d) => (d.bounds = boxFromInputs()));
+    });
+  }
+  armAuto.addEventListener('change', () => {
+    onLock('arm', !armAuto.checked);
+    onEdit((d) => (d.arm = armAuto.checked ? 'auto' : armFromInputs(d.arm)));
+  });
+  /** The arm typed in the form, on top of the other keys of the draft's arm (or the arm used). */
+  let armUsed = null;
+  const armFromInputs = (prev) => {
+    const base = prev && typeof prev === 'object' ? structuredClone(prev) : structuredClone(armUsed ?? {});
+    for (const i of armIns) {
+      const [k, j] = i.dataset.arm.split('.');
+      if (!Array.isArray(base[k])) base[k] = [0, 0, 0];
+      base[k][Number(j)] = numberOrText(i.value);
+    }
+    return base;
+  };
+  for (const i of armIns) {
+    i.addEventListener('change', () => {
+      onLock('arm', true);
+      onEdit((d) => (d.arm = armFromInputs(d.arm)));
+    });
   }
 
   /** Show a draft scene in the fields (not while the user is in a field it would change). */
@@ -134,28 +198,54 @@ export function createPanel(root, { onEdit, onPreset, presets }) {
         rows.set(name, r);
         list.append(r.row);
       } else if (active !== r.range && active !== r.number) {
-        r.setRange(value);
-        r.number.value = String(value);
+        if (typeof value === 'number') r.setRange(value);
+        r.number.value = show(value);
       }
     }
     list.classList.toggle('empty', rows.size === 0);
-    if (Array.isArray(d.start)) {
-      start.value = d.start.map((x) => (typeof x === 'number' ? x.toFixed(4) : String(x))).join(', ');
+    if (active !== startIn) {
+      startIn.value = Array.isArray(d.start) ? d.start.map(show).join(', ') : String(d.start ?? '');
+    }
+    boxAuto.checked = d.bounds === 'auto';
+    if (Array.isArray(d.bounds)) {
+      d.bounds.flat().forEach((x, i) => {
+        if (boxIns[i] && active !== boxIns[i]) boxIns[i].value = show(x);
+      });
+    }
+    armAuto.checked = d.arm === undefined || d.arm === 'auto';
+    if (d.arm && typeof d.arm === 'object') fillArm(d.arm);
+  }
+
+  function fillArm(arm) {
+    for (const i of armIns) {
+      const [k, j] = i.dataset.arm.split('.');
+      if (document.activeElement !== i) i.value = show(arm[k]?.[Number(j)]);
     }
   }
 
-  /** The core's message inline; `field` (the core's Error.field, null when the error is about
-   * no one field) is marked invalid. '' clears. */
-  function showError(msg, field = null) {
-    alert.textContent = msg;
-    alert.hidden = !msg;
-    gIn.setAttribute('aria-invalid', String(field === 'surfaces.g'));
-    qIn.setAttribute('aria-invalid', String(field === 'surfaces.q'));
-    for (const [name, r] of rows) {
-      const bad = field === `params.${name}`;
-      r.range.setAttribute('aria-invalid', String(bad));
-      r.number.setAttribute('aria-invalid', String(bad));
+  /** What the core made of the scene: the box and arm in use, where the motion starts. */
+  function showSolved({ bounds, boundsAuto, boundsClipped, arm, start, locks, draft }) {
+    if (boundsAuto) {
+      [...bounds].forEach((x, i) => {
+        if (document.activeElement !== boxIns[i]) boxIns[i].value = show(x);
+      });
     }
+    boxNote.textContent = boundsAuto
+      ? boundsClipped
+        ? 'Fitted to the curve, but stopped at its size limit: the curve leaves the box.'
+        : 'Fitted to the curve; it follows every change of g, q and the parameters.'
+      : locks.bounds
+        ? 'Your box: kept when the curve changes (tick Auto to fit it again).'
+        : "The scene's own box: re-fitted as soon as you change the curve.";
+    armUsed = arm;
+    if (draft.arm === undefined || draft.arm === 'auto') fillArm(arm);
+    armNote.textContent =
+      draft.arm === undefined || draft.arm === 'auto'
+        ? 'Placed automatically so that every target is within reach.'
+        : locks.arm
+          ? 'Your arm: kept when the curve changes (tick Auto to place it again).'
+          : "The scene's own arm: placed automatically again as soon as you change the curve.";
+    startOut.textContent = `(${[...start].map((x) => (Math.abs(x) < 5e-5 ? 0 : x).toFixed(4)).join(', ')})`;
   }
 
   /** The chosen method's errors against exact: [residual, position error, timing error]. */
@@ -167,10 +257,12 @@ export function createPanel(root, { onEdit, onPreset, presets }) {
           `position error ${fmt(e[1])}`;
   }
 
-  /** Show which preset is loaded ('' once the scene is edited). */
-  function setPreset(name) {
+  /** Show which preset is loaded ('' = a custom scene) and what to notice in it. */
+  function setPreset(name, note = '') {
     presetSel.value = name;
+    presetNote.textContent = note;
+    presetNote.hidden = !note;
   }
 
-  return { render, showError, showErrors, setPreset };
+  return { render, showSolved, showErrors, setPreset };
 }

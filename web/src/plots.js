@@ -25,7 +25,7 @@ function dots(ctx, f, xs, ys, color, r = 2) {
   }
 }
 
-export function createPlots(canvasV, canvasDs) {
+export function createPlots(canvasV, canvasDs, canvasErr) {
   let data = null; // {speed, tV, vV, tL, vLin, chordV, chordL, length, duration}: see setData
   let fV = null;
   let fD = null;
@@ -90,9 +90,63 @@ export function createPlots(canvasV, canvasDs) {
   });
   plotD.overlay = (ctx) => fD && drawCursor(ctx, fD, cursorT);
 
+  // The chosen method's error against exact per frame, on a log scale (Taylor methods only).
+  let fE = null;
+  const plotE = createLayeredCanvas(canvasErr, (ctx, w, h) => {
+    if (!data?.errT) return;
+    const { errT, errP, errS, duration } = data;
+    let lo = Infinity;
+    let hi = -Infinity;
+    for (const a of [errP, errS]) {
+      for (const x of a) {
+        if (x > 0) {
+          lo = Math.min(lo, Math.log10(x));
+          hi = Math.max(hi, Math.log10(x));
+        }
+      }
+    }
+    if (!(hi >= lo)) [lo, hi] = [-16, -15];
+    lo = Math.floor(Math.max(lo, hi - 14));
+    hi = Math.ceil(hi + 0.1);
+    fE = frameOf(rectOf(w, h), 0, duration, lo, hi);
+    drawAxes(ctx, fE, { title: 'error vs exact (log₁₀)', xLabel: 't [s]' });
+    const series = (a) => {
+      const out = new Float64Array(2 * a.length);
+      for (let i = 0; i < a.length; i++) {
+        out[2 * i] = errT[i];
+        out[2 * i + 1] = a[i] > 0 ? Math.max(Math.log10(a[i]), lo) : lo;
+      }
+      return out;
+    };
+    strokeSeries(ctx, fE, series(errP), 2, 0, 1, PLOT_COLORS.velocity, 1.5);
+    strokeSeries(ctx, fE, series(errS), 2, 0, 1, PLOT_COLORS.curve, 1.5);
+    drawLegend(ctx, fE, [
+      ['— position |p − p_exact|', PLOT_COLORS.velocity],
+      ['— timing (arc length)', PLOT_COLORS.curve],
+    ]);
+  });
+  plotE.overlay = (ctx) => fE && drawCursor(ctx, fE, cursorT);
+
   /** New data from a bundle. */
   function setData(bundle) {
     const { velocity, linear, speed, length, scene } = bundle;
+    const fe = bundle.frameErrors;
+    const E = layout.errors;
+    const hasErr = fe && fe.length > 0;
+    canvasErr.closest('figure').hidden = !hasErr;
+    let errT = null;
+    let errP = null;
+    let errS = null;
+    if (hasErr) {
+      const n = fe.length / E.Stride;
+      errT = velocity.t.subarray(0, n);
+      errP = new Float64Array(n);
+      errS = new Float64Array(n);
+      for (let i = 0; i < n; i++) {
+        errP[i] = fe[i * E.Stride + E.Position];
+        errS[i] = fe[i * E.Stride + E.Timing];
+      }
+    }
     const vLin = new Float64Array(linear.t.length).fill(Math.abs(length) / scene.duration);
     data = {
       speed,
@@ -104,15 +158,20 @@ export function createPlots(canvasV, canvasDs) {
       chordL: linear.chord,
       length,
       duration: scene.duration,
+      errT,
+      errP,
+      errS,
     };
     plotV.redraw();
     plotD.redraw();
+    if (hasErr) plotE.redraw();
   }
 
   function setTime(t) {
     cursorT = t;
     plotV.present();
     plotD.present();
+    if (data?.errT) plotE.present();
   }
 
   return { setData, setTime };

@@ -13,6 +13,22 @@ const LABELS = {
 };
 const ORDER = Object.keys(LABELS);
 
+/** One line per preset: what to look at. */
+export const NOTES = {
+  'sphere-plane':
+    'The speed ramps up: the velocity samples spread out along the circle while the linear ones stay evenly spaced.',
+  viviani:
+    'The curve crosses itself at (2, 0, 0), where sphere and cylinder touch (σ = 0): the motion goes straight through on its own branch.',
+  helix:
+    'An open curve: the box holds the stretch the motion covers. Try Method taylor and watch it drift off.',
+  'torus-plane': 'Two components: the motion stays on the one through the start; the other is drawn grey.',
+  'crossing-cylinders':
+    'Two ellipses meet at two singular points (yellow); the exact method keeps to the incoming ellipse.',
+  'ellipsoid-plane':
+    'Curvature changes along the ellipse: watch the c arrow (red) grow where it turns tightly.',
+  'arm-24fps': "The paper's experiment: 24 frames per second, the arm's hand on every velocity sample.",
+};
+
 /** [{name, label, scene}] in display order; `name` is the file name without .json. */
 export const PRESETS = Object.entries(files)
   .map(([path, scene]) => {
@@ -20,7 +36,7 @@ export const PRESETS = Object.entries(files)
       .split('/')
       .pop()
       .replace(/\.json$/, '');
-    return { name, label: LABELS[name] ?? name, scene };
+    return { name, label: LABELS[name] ?? name, note: NOTES[name] ?? '', scene };
   })
   .sort((a, b) => {
     const ia = ORDER.indexOf(a.name);

@@ -57,6 +57,9 @@ export function createSpeedEditor(root, { onChange }) {
     bias: root.querySelector('[name=bias]'),
   };
   const knotLabel = root.querySelector('.knot-label');
+  const knotTv = root.querySelector('.knot-tv');
+  const tIn = root.querySelector('[name=knot-t]');
+  const vIn = root.querySelector('[name=knot-v]');
 
   let interp = 'linear';
   let knots = [];
@@ -156,9 +159,10 @@ export function createSpeedEditor(root, { onChange }) {
     const kb = interp === 'kochanek-bartels';
     tcb.hidden = !kb;
     const k = knots[selected];
-    knotLabel.textContent = k
-      ? `knot ${selected}: t = ${k.t.toFixed(3)}, v = ${k.v.toFixed(3)}`
-      : 'no knot selected';
+    knotLabel.textContent = k ? `knot ${selected}:` : 'no knot selected';
+    knotTv.hidden = !k;
+    if (k && document.activeElement !== tIn) tIn.value = String(+Number(k.t).toPrecision(6));
+    if (k && document.activeElement !== vIn) vIn.value = String(+Number(k.v).toPrecision(6));
     for (const [name, input] of Object.entries(tcbInputs)) {
       input.disabled = !k;
       if (k && document.activeElement !== input) input.value = k[name];
@@ -279,13 +283,61 @@ export function createSpeedEditor(root, { onChange }) {
     const [x, y] = local(e);
     remove(hit(x, y));
   });
+  // The keyboard: [ and ] (or Page Up / Page Down) select a knot, ← → move it in t, ↑ ↓ in v
+  // (Shift: 5× further), Insert or + adds a knot after it, Delete removes it.
   canvas.addEventListener('keydown', (e) => {
-    if (e.key === 'Delete' || e.key === 'Backspace') {
-      remove(selected);
+    if (e.ctrlKey || e.metaKey || e.altKey) return;
+    const big = e.shiftKey ? 5 : 1;
+    const k = knots[selected];
+    let handled = true;
+    if (e.key === 'Delete' || e.key === 'Backspace') remove(selected);
+    else if (e.key === '[' || e.key === 'PageUp') select(Math.max(selected - 1, 0));
+    else if (e.key === ']' || e.key === 'PageDown') select(Math.min(selected + 1, knots.length - 1));
+    else if ((e.key === 'ArrowUp' || e.key === 'ArrowDown') && k) {
+      k.v = Math.max(k.v + (e.key === 'ArrowUp' ? 1 : -1) * big * 0.02 * vMax, 0);
+      afterKey();
+    } else if ((e.key === 'ArrowLeft' || e.key === 'ArrowRight') && k) {
+      const span = tRange[1] - tRange[0];
+      const eps = span / 1000;
+      const lo = selected > 0 ? knots[selected - 1].t + eps : -Infinity;
+      const hi = selected < knots.length - 1 ? knots[selected + 1].t - eps : Infinity;
+      k.t = Math.min(Math.max(k.t + (e.key === 'ArrowRight' ? 1 : -1) * big * 0.01 * span, lo), hi);
+      afterKey();
+    } else if ((e.key === 'Insert' || e.key === '+') && knots.length) {
+      const i = Math.max(selected, 0);
+      const a = knots[i];
+      const b = knots[i + 1];
+      const t = b ? 0.5 * (a.t + b.t) : a.t + 0.1 * (tRange[1] - tRange[0]);
+      knots.splice(i + 1, 0, { t, v: b ? 0.5 * (a.v + b.v) : a.v, tension: 0, continuity: 0, bias: 0 });
+      selected = i + 1;
+      afterKey();
+    } else handled = false;
+    if (handled) {
       e.preventDefault();
       e.stopPropagation();
     }
   });
+  function afterKey() {
+    syncControls();
+    ranges();
+    plot.redraw();
+    emit();
+  }
+  if (!canvas.hasAttribute('tabindex')) canvas.tabIndex = 0;
+  // Exact values of the selected knot, typed.
+  for (const [input, key] of [
+    [tIn, 't'],
+    [vIn, 'v'],
+  ]) {
+    input.addEventListener('change', () => {
+      const k = knots[selected];
+      if (!k) return;
+      const t = input.value.trim();
+      const x = Number(t);
+      k[key] = t !== '' && Number.isFinite(x) ? x : t;
+      emit();
+    });
+  }
 
   interpSel.addEventListener('change', () => {
     interp = interpSel.value;

@@ -1,9 +1,13 @@
-// Where the scene is kept between visits: the URL hash (#scene=<base64url of the scene JSON>,
-// the share link) and localStorage (the last valid scene plus the user's draft, which may hold
-// an expression that does not parse yet). Nothing here ever clears localStorage.
+// Where the scene is kept between visits: the URL hash (#scene=<base64url of the scene JSON>
+// &view=<base64url of the view JSON>, the share link) and localStorage (the last valid scene,
+// the user's draft, which may hold an expression that does not parse yet, and the view). The
+// view is what is not part of the scene file: the camera, the current frame, the display
+// settings, the preset shown and which of box and arm the user set (see main.js viewState).
+// Nothing here ever clears localStorage.
 
 const KEY = 'velocurve:v1';
 const HASH_KEY = 'scene';
+const VIEW_KEY = 'view';
 /** Longest share-link hash accepted, in characters (≈ 150 KB of scene JSON). */
 export const MAX_HASH_CHARS = 200_000;
 
@@ -26,9 +30,10 @@ function fromBase64Url(s) {
 /** The canonical text of a scene object (the key of drafts and the hash payload). */
 export const sceneText = (scene) => JSON.stringify(scene);
 
-/** The hash for a scene: `#scene=…`. */
-export function hashFor(scene) {
-  return `#${HASH_KEY}=${toBase64Url(sceneText(scene))}`;
+/** The hash for a scene (and a view): `#scene=…&view=…`. */
+export function hashFor(scene, view = null) {
+  const v = view ? `&${VIEW_KEY}=${toBase64Url(JSON.stringify(view))}` : '';
+  return `#${HASH_KEY}=${toBase64Url(sceneText(scene))}${v}`;
 }
 
 /** Read the scene from a location hash. Returns null when the hash holds no scene,
@@ -43,15 +48,23 @@ export function readHash(hash = location.hash) {
   try {
     const scene = JSON.parse(fromBase64Url(raw));
     if (!scene || typeof scene !== 'object' || Array.isArray(scene)) throw new Error('not a scene object');
-    return { scene };
+    let view = null;
+    try {
+      const v = params.get(VIEW_KEY);
+      view = v === null ? null : JSON.parse(fromBase64Url(v));
+      if (!view || typeof view !== 'object' || Array.isArray(view)) view = null;
+    } catch {
+      view = null; // a broken view never costs the scene
+    }
+    return { scene, view };
   } catch (e) {
     return { error: `the link's scene could not be decoded (${e.message})` };
   }
 }
 
-/** Put a scene in the URL without adding a history entry. */
-export function writeHash(scene) {
-  const h = hashFor(scene);
+/** Put a scene (and a view) in the URL without adding a history entry. */
+export function writeHash(scene, view = null) {
+  const h = hashFor(scene, view);
   if (location.hash !== h) history.replaceState(null, '', h);
 }
 
@@ -79,7 +92,15 @@ export function loadSaved() {
     scene: v.scene && typeof v.scene === 'object' ? v.scene : null,
     draft: v.draft && typeof v.draft === 'object' ? v.draft : null,
     draftBase: typeof v.draftBase === 'string' ? v.draftBase : null,
+    view: v.view && typeof v.view === 'object' && !Array.isArray(v.view) ? v.view : null,
   };
+}
+
+/** Remember the view (camera, frame, display settings, preset, locks). */
+export function saveView(view) {
+  const v = readStore();
+  v.view = view;
+  writeStore(v);
 }
 
 /** Remember a scene the core accepted (the newest edit): the draft it came from is done. */

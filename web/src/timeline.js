@@ -1,8 +1,16 @@
 // The timeline: Play/Pause, scrub slider, step back/forward, loop, playback rate, and the
-// scene's fps and duration. Space plays/pauses, ← and → step one frame (not while typing).
-// tick(now) runs in the render loop and calls onFrame(n) only when the frame changes.
+// scene's fps and duration. Space plays/pauses and ← → step one frame when the focus is on the
+// page itself, the views or the frame slider; on any other control Space and Enter press that
+// control, as everywhere. tick(now) runs in the render loop and calls onFrame(n) only when the
+// frame changes. fps and duration are sent as typed (onTiming(key, text)); the core says what
+// is wrong with a bad value, next to its input.
 
-const TYPING = new Set(['INPUT', 'TEXTAREA', 'SELECT']);
+/** Where the playback keys act: the page body, the 3D views, the frame slider. */
+function playbackTarget(t) {
+  if (!t || t === document.body || t === document.documentElement) return true;
+  if (t.id === 'gl') return true;
+  return t.matches?.('input[type="range"][data-tl="slider"]') ?? false;
+}
 
 export function createTimeline(root, { onFrame, onTiming }) {
   const el = (name) => root.querySelector(`[data-tl=${name}]`);
@@ -74,8 +82,6 @@ export function createTimeline(root, { onFrame, onTiming }) {
     count = Math.max(c, 1);
     fps = f;
     slider.max = String(count - 1);
-    if (document.activeElement !== fpsIn) fpsIn.value = String(f);
-    if (document.activeElement !== durIn) durIn.value = String(duration);
     frame = Math.min(frame, count - 1);
     if (playing) clock = frame / fps;
     showFrame();
@@ -88,20 +94,21 @@ export function createTimeline(root, { onFrame, onTiming }) {
     setFrame(parseInt(slider.value, 10));
     if (playing) clock = frame / fps;
   });
-  const timing = (input, key) =>
-    input.addEventListener('change', () => {
-      const x = parseFloat(input.value);
-      if (Number.isFinite(x) && x > 0) onTiming({ [key]: x });
-    });
+  /** Show the draft's fps and duration as typed (valid or not), unless being typed in. */
+  function showTiming(f, duration) {
+    if (document.activeElement !== fpsIn) fpsIn.value = String(f ?? '');
+    if (document.activeElement !== durIn) durIn.value = String(duration ?? '');
+  }
+  const timing = (input, key) => input.addEventListener('change', () => onTiming(key, input.value));
   timing(fpsIn, 'fps');
   timing(durIn, 'duration');
 
   document.addEventListener('keydown', (e) => {
     const t = e.target;
     if (e.defaultPrevented || e.ctrlKey || e.metaKey || e.altKey) return;
-    if (t && (TYPING.has(t.tagName) || t.isContentEditable)) return;
+    if (!playbackTarget(t)) return;
     if (e.key === ' ' || e.code === 'Space') {
-      e.preventDefault(); // also keeps a focused button from being clicked as well
+      e.preventDefault();
       setPlaying(!playing);
     } else if (e.key === 'ArrowLeft') {
       e.preventDefault();
@@ -116,6 +123,7 @@ export function createTimeline(root, { onFrame, onTiming }) {
   return {
     tick,
     setTiming,
+    showTiming,
     setFrame,
     setPlaying,
     get frame() {

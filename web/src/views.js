@@ -23,6 +23,9 @@ export function createViews(canvas, labels) {
   camera.position.set(3.2, -4.2, 2.6);
   const controls = new OrbitControls(camera, canvas);
   controls.enableDamping = true;
+  // OrbitControls claims every touch gesture (touch-action: none); let a vertical swipe scroll
+  // the page instead (a phone's views would otherwise trap it), horizontal drags still orbit.
+  canvas.style.touchAction = 'pan-y';
   // The light follows the camera, so the side facing the viewer is lit whatever the orbit.
   camera.add(sun);
   sun.position.set(2, 3, 4);
@@ -148,6 +151,51 @@ export function createViews(canvas, labels) {
 
   const invalidate = () => (dirty = true);
 
+  // Keyboard: with the views focused, arrow keys orbit (Shift: faster), + and − zoom.
+  const _off = new THREE.Vector3();
+  const _sph = new THREE.Spherical();
+  const _zUp = new THREE.Quaternion().setFromUnitVectors(camera.up, new THREE.Vector3(0, 1, 0));
+  canvas.addEventListener('keydown', (e) => {
+    if (e.ctrlKey || e.metaKey || e.altKey) return;
+    const step = e.shiftKey ? 0.25 : 0.08;
+    const turn = { ArrowLeft: [-step, 0], ArrowRight: [step, 0], ArrowUp: [0, -step], ArrowDown: [0, step] }[
+      e.key
+    ];
+    const zoom = { '+': 0.85, '=': 0.85, '-': 1 / 0.85, _: 1 / 0.85 }[e.key];
+    if (!turn && !zoom) return;
+    e.preventDefault();
+    _off.subVectors(camera.position, controls.target).applyQuaternion(_zUp);
+    _sph.setFromVector3(_off);
+    if (turn) {
+      _sph.theta += turn[0];
+      _sph.phi = Math.min(Math.max(_sph.phi + turn[1], 0.05), Math.PI - 0.05);
+    } else {
+      _sph.radius *= zoom;
+    }
+    _off.setFromSpherical(_sph).applyQuaternion(_zUp.clone().invert());
+    camera.position.copy(controls.target).add(_off);
+    camera.lookAt(controls.target);
+    refit = null;
+    dirty = true;
+  });
+
+  /** The camera, for share links and reloads: {p: position, t: orbit target}. */
+  function getView() {
+    return { p: camera.position.toArray(), t: controls.target.toArray() };
+  }
+  /** Put the camera back where getView() saw it (ignored unless both are finite triples). */
+  function setView(v) {
+    const ok = (a) => Array.isArray(a) && a.length === 3 && a.every(Number.isFinite);
+    if (!v || !ok(v.p) || !ok(v.t)) return false;
+    controls.target.fromArray(v.t);
+    camera.position.fromArray(v.p);
+    camera.lookAt(controls.target);
+    controls.update();
+    refit = null;
+    dirty = true;
+    return true;
+  }
+
   /** One animation-loop step: draw both views if needed. */
   function update() {
     const moved = controls.update();
@@ -170,5 +218,19 @@ export function createViews(canvas, labels) {
     });
   }
 
-  return { renderer, scene, camera, controls, frame, fitPoints, render, update, invalidate, rects, viewAt };
+  return {
+    renderer,
+    scene,
+    camera,
+    controls,
+    frame,
+    fitPoints,
+    render,
+    update,
+    invalidate,
+    rects,
+    viewAt,
+    getView,
+    setView,
+  };
 }

@@ -1,0 +1,136 @@
+// The scene being edited and what the core made of it. The draft is what the user has typed
+// (any field may be invalid); the valid scene is the last one the core accepted. Every edit
+// sends the draft; when the core names a bad field (Error.field), that field is marked where
+// it is typed and the draft is sent again with the field's last valid value, so that the rest
+// of the scene goes on being computed (fields.js). A whole scene (preset, import, share link)
+// is taken or refused as a whole: a bad one keeps the last valid scene drawn.
+//
+// The box and the arm follow the curve: when an edit changes the curve (g, q, a parameter) and
+// the user has not set the box (or the arm) himself, it becomes "auto". `locks` says which the
+// user set; it is saved with the view (view.js).
+import { sceneText, saveValid, saveDraft } from './state.js';
+import { fieldKey, getAt, withAt, showFieldErrors } from './fields.js';
+
+/** The keys of the fields that define the curve (g, q, parameters). */
+const CURVE_KEY = /^(surfaces\.[gq]|params(\..*)?)$/;
+
+/** Most fields reverted in one recompute (each is one more core call). */
+const MAX_REVERTS = 12;
+
+export function createSession({ client, panel, alertEl, drawn, onDrawn, onError }) {
+  let draft = null; // the scene as edited (may be invalid)
+  let valid = null; // the last scene the core accepted (normalised by the core)
+  let text = null; // the scene text the drawn bundle was solved from (for the exports)
+  let revision = 0;
+  let fieldErrors = new Map(); // field key → message
+  let general = ''; // the error that belongs to no one field
+  const locks = { bounds: false, arm: false };
+
+  function render() {
+    try {
+      panel.render(draft);
+    } catch (e) {
+      // A hostile scene may not even fill the form; the core still says what is wrong with it.
+      console.warn('velocurve: could not show the scene in the form:', e);
+    }
+  }
+
+  function edit(change, { curve = false } = {}) {
+    if (!draft) return;
+    const d = structuredClone(draft);
+    change(d);
+    if (curve) {
+      if (!locks.bounds) d.bounds = 'auto';
+      if (!locks.arm) d.arm = 'auto';
+    }
+    draft = d;
+    panel.setPreset('');
+    render();
+    return submit({ revert: true });
+  }
+
+  /** Send the draft; draw the answer unless a newer edit superseded it. With `revert`, a bad
+   * field is shown at its input and the rest computed with its last valid value.
+   * Resolves the client's answer ({bundle} | {error, field} | {stale}). */
+  async function submit({ reframe = false, revert = false } = {}) {
+    const user = draft;
+    let sent = draft;
+    const errors = new Map();
+    let res;
+    for (let i = 0; ; i++) {
+      res = await client.compute(sceneText(sent), () => drawn);
+      if (res.stale) return res;
+      if (res.error === undefined) break;
+      const key = revert && valid && i < MAX_REVERTS ? fieldKey(res.field) : null;
+      if (key === null || errors.has(key)) break;
+      errors.set(key, res.error);
+      sent = withAt(sent, key, getAt(valid, key));
+      // The curve stays as it was: so do the box and the arm that were to follow it.
+      if (CURVE_KEY.test(key)) {
+        if (!locks.bounds) sent = withAt(sent, 'bounds', valid.bounds);
+        if (!locks.arm) sent = withAt(sent, 'arm', valid.arm);
+      }
+    }
+    revision++;
+    if (res.error !== undefined) {
+      // Nothing to compute: the last valid scene stays drawn, the draft keeps what was typed.
+      fieldErrors = revert ? errors : new Map();
+      const key = fieldKey(res.field);
+      if (key && revert) fieldErrors.set(key, res.error);
+      general = key && revert ? '' : res.error;
+      showFieldErrors(fieldErrors, general, alertEl);
+      if (valid) saveDraft(user, valid);
+      onError(res);
+    } else {
+      fieldErrors = errors;
+      general = '';
+      showFieldErrors(fieldErrors, general, alertEl);
+      text = sceneText(sent);
+      valid = res.bundle.scene;
+      // The draft: the valid scene as the core normalised it, with the bad fields as typed.
+      let d = structuredClone(valid);
+      for (const key of errors.keys()) d = withAt(d, key, getAt(user, key));
+      // An automatic box or arm stays automatic in the draft (the core writes "auto" for the box).
+      if (sent.arm === 'auto') d.arm = 'auto';
+      draft = d;
+      render();
+      saveValid(valid);
+      if (errors.size) saveDraft(draft, valid);
+      onDrawn(res.bundle, { reframe });
+    }
+    document.body.dataset.revision = String(revision);
+    return res;
+  }
+
+  /** Replace the draft with a whole scene (preset, import, share link, start-up). A draft saved
+   * from editing is loaded with `revert`, so that its bad fields show where they were typed. */
+  function load(scene, { reframe = false, revert = false, keepLocks = false } = {}) {
+    draft = scene;
+    if (!keepLocks) locks.bounds = locks.arm = false;
+    render();
+    return submit({ reframe, revert });
+  }
+
+  return {
+    edit,
+    load,
+    locks,
+    get draft() {
+      return draft;
+    },
+    get valid() {
+      return valid;
+    },
+    get text() {
+      return text;
+    },
+    get revision() {
+      return revision;
+    },
+    /** A message of the page itself (an unreadable file): shown as the general error. */
+    fail(message) {
+      general = message;
+      showFieldErrors(fieldErrors, general, alertEl);
+    },
+  };
+}
