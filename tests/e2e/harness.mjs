@@ -7,7 +7,7 @@ import { fileURLToPath } from 'node:url';
 import { before, after } from 'node:test';
 import { chromium } from 'playwright-core';
 
-const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+export const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 export const DIST = path.join(ROOT, 'web/dist');
 export const THREE_DIR = path.join(ROOT, 'node_modules/three');
 export const E2E_DIR = path.join(ROOT, 'tests/e2e');

@@ -109,11 +109,14 @@ async function main() {
 
   function loadPreset(name) {
     const p = PRESETS.find((x) => x.name === name);
+    const before = preset;
+    preset = name; // in the view written with the drawn scene
     return session.load(presetScene(name), { reframe: true }).then((res) => {
       if (res.bundle) {
-        preset = name;
         panel.setPreset(name, p?.note ?? '');
         saveViewSoon();
+      } else if (!res.stale) {
+        preset = before;
       }
       return res;
     });

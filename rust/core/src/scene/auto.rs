@@ -14,7 +14,10 @@
 //!    doubled about the trace and step 1 is repeated, at most [`AUTO_GROWTHS`] times and never
 //!    beyond [`AUTO_MAX_HALF`]. (So a closed component longer than 2H shows only the motion's
 //!    stretch; every closed preset and the issue's typed scenes are far shorter.)
-//! 3. gives every axis of that bounding box at least half the largest half-extent (so that a
+//! 3. adds the other closed components of the curve that lie within [`AUTO_NEIGHBOURS`] times
+//!    that box's largest half-extent of its centre ([`trace_all`]), so that the whole curve is in
+//!    view when it is near (a torus cut by a plane: both circles, whichever the start is on);
+//! 4. gives every axis of that bounding box at least half the largest half-extent (so that a
 //!    plane curve still shows both surfaces) and adds a margin of [`AUTO_MARGIN`] of the
 //!    half-extents.
 //!
@@ -24,7 +27,7 @@
 use crate::curve::Curve;
 use crate::sampler::{velocity_targets, Timing};
 use crate::speed::SpeedProfile;
-use crate::trace::{trace_component, TRACE_TOL};
+use crate::trace::{trace_all, trace_component, TRACE_GRID, TRACE_TOL};
 use crate::Error;
 use glam::DVec3;
 
@@ -35,6 +38,9 @@ pub const AUTO_MAX_HALF: f64 = 1e5;
 /// How far (in units of the start's scale max(0.5, |p₀|∞)) a component is followed to find
 /// out whether it closes.
 pub const AUTO_HORIZON: f64 = 10.0;
+/// Other closed components are added when they lie within this many times the start
+/// component's largest half-extent of its centre.
+pub const AUTO_NEIGHBOURS: f64 = 3.0;
 /// Margin added around the curve, as a fraction of each half-extent.
 pub const AUTO_MARGIN: f64 = 0.15;
 
@@ -89,6 +95,22 @@ fn within_reach(points: &[DVec3], start_at: usize, reach: f64) -> (Vec<DVec3>, [
     (out, covered)
 }
 
+/// `b` grown to hold the closed components within [`AUTO_NEIGHBOURS`] half-extents (step 3).
+fn with_neighbours(curve: &Curve, b: [DVec3; 2]) -> [DVec3; 2] {
+    let c = 0.5 * (b[0] + b[1]);
+    let r = (0.5 * (b[1] - b[0])).max_element().max(1e-3) * AUTO_NEIGHBOURS;
+    let search = [c - DVec3::splat(r), c + DVec3::splat(r)];
+    let tol = TRACE_TOL * (search[1] - search[0]).length();
+    let mut out = b;
+    for pl in trace_all(curve, &search, TRACE_GRID, tol, Vec::new()) {
+        if pl.closed && pl.points.iter().all(|p| inside(*p, &search)) {
+            let nb = bbox(&pl.points);
+            out = [out[0].min(nb[0]), out[1].max(nb[1])];
+        }
+    }
+    out
+}
+
 /// The automatic box of a scene (see the module docs): `start` near the curve, `reach` ≥ 0.
 pub fn auto_bounds(curve: &Curve, start: DVec3, reach: f64) -> Result<([DVec3; 2], AutoBox), Error> {
     let p0 = curve.project(start).map_err(|e| Error::at("start", e))?.p;
@@ -128,6 +150,7 @@ pub fn auto_bounds(curve: &Curve, start: DVec3, reach: f64) -> Result<([DVec3; 2
     if info.clipped {
         return Ok((b, info));
     }
+    let b = with_neighbours(curve, b);
     let c = 0.5 * (b[0] + b[1]);
     let h = 0.5 * (b[1] - b[0]);
     let floor = 0.5 * h.max_element().max(1e-3);
@@ -171,19 +194,19 @@ mod tests {
         assert_eq!(Scene::from_value(&s.to_json()).unwrap().bounds, s.bounds);
     }
 
-    /// Torus (R = 1, r = 0.5) cut by z = 0.3: the start's component is the outer circle of
-    /// radius 1 + 0.4; the box holds it and gives z room for both surfaces.
+    /// Torus (R = 1, r = 0.5) cut by z = 0.3: two circles of radii 1 ± 0.4. Whichever the
+    /// start is on, the box holds both (the outer one, radius 1.4) and gives z room for both
+    /// surfaces.
     #[test]
-    fn torus_section_box_holds_the_outer_circle() {
-        let s = scene(
-            "(sqrt(x^2+y^2)-1)^2 + z^2 - 0.25",
-            "z - 0.3",
-            [1.4, 0.0, 0.3],
-            r#"{"knots": [[0, 1], [2, 1]]}"#,
-        );
-        assert!(s.auto_bounds.unwrap().closed);
-        assert!(contains(&s.bounds, [-1.4, -1.4, 0.3], [1.4, 1.4, 0.3]), "{:?}", s.bounds);
-        assert!(s.bounds[1].z - s.bounds[0].z >= 1.4, "z room for the surfaces: {:?}", s.bounds);
+    fn torus_section_box_holds_both_circles() {
+        for start in [[1.4, 0.0, 0.3], [0.6, 0.0, 0.3]] {
+            let g = "(sqrt(x^2+y^2)-1)^2 + z^2 - 0.25";
+            let s = scene(g, "z - 0.3", start, r#"{"knots": [[0, 1], [2, 1]]}"#);
+            assert!(s.auto_bounds.unwrap().closed);
+            let b = s.bounds;
+            assert!(contains(&b, [-1.4, -1.4, 0.3], [1.4, 1.4, 0.3]), "start {start:?}: {b:?}");
+            assert!(b[1].z - b[0].z >= 1.4, "z room for the surfaces: {b:?}");
+        }
     }
 
     /// A helix is open and unbounded: the box holds the stretch the motion covers (every
