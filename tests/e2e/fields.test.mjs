@@ -174,6 +174,7 @@ test('a share link and a reload keep the camera, the frame and the display setti
   const want = (await pageState(page)).view;
   assert.equal(want.frame, 17);
   assert.equal(want.display.surfaceG, false);
+  await page.getByRole('button', { name: 'Copy share link' }).click();
   const url = page.url();
   for (const other of [await openPage(browser, url), { page: null }]) {
     const p = other.page ?? page;

@@ -133,12 +133,9 @@ async function main() {
   let viewTimer = 0;
   function saveViewSoon() {
     clearTimeout(viewTimer);
-    viewTimer = setTimeout(() => {
-      if (!session.valid) return;
-      const v = viewState();
-      saveView(v);
-      writeHash(session.valid, v);
-    }, 250);
+    // localStorage only: the URL gets the view with each drawn scene and on Copy share link
+    // (a timer must never overwrite a link the user has just pasted).
+    viewTimer = setTimeout(() => session.valid && saveView(viewState()), 250);
   }
   views.controls.addEventListener('end', saveViewSoon);
   $('gl').addEventListener('keyup', saveViewSoon);
@@ -219,8 +216,11 @@ async function main() {
     timeline.setTiming(b.count, s.fps, s.duration);
     timeline.showTiming(session.draft.fps, session.draft.duration);
     onFrame(timeline.frame);
-    // The share link follows every drawn scene at once (a reload right after an edit keeps it).
-    writeHash(session.valid, viewState());
+    // The share link and the saved view follow every drawn scene at once (a reload right after
+    // an edit keeps it).
+    const v = viewState();
+    writeHash(session.valid, v);
+    saveView(v);
   }
 
   function showStatus(b) {
@@ -505,7 +505,9 @@ async function main() {
     let view = null;
     if (fromHash?.scene) {
       res = await session.load(fromHash.scene, { reframe: true });
-      view = fromHash.view;
+      // The link's view, or this browser's newer one when the link is the scene it saved.
+      const mine = saved.scene && sceneText(saved.scene) === sceneText(fromHash.scene);
+      view = mine && saved.view ? saved.view : fromHash.view;
       if (res.error !== undefined) {
         notice(`This share link's scene is not valid (${res.error}); showing your last saved scene instead.`);
         res = null;
@@ -535,6 +537,11 @@ async function main() {
       await session.load(saved.draft, { revert: true, keepLocks: true });
     }
     if (view) applyView(view);
+    if (session.valid) {
+      const v = viewState();
+      writeHash(session.valid, v);
+      saveView(v);
+    }
     // Performance marks read by the benchmark (bench/page.mjs): the first rendered frame, and the
     // main-thread time of every animation frame.
     let first = true;
