@@ -18,7 +18,7 @@ import { createSession } from './session.js';
 import { numberOrText } from './fields.js';
 import { PRESETS, DEFAULT_PRESET, presetScene } from './presets.js';
 import { readHash, writeHash, loadSaved, saveView, sceneText } from './state.js';
-import { download, onFilePicked } from './files.js';
+import { wireExports, notice } from './exports.js';
 
 const $ = (id) => document.getElementById(id);
 const body = document.body;
@@ -393,53 +393,15 @@ async function main() {
   });
 
   // ---- files, share link ---------------------------------------------------------------------
-  function notice(msg) {
-    const el = $('notice');
-    el.textContent = msg;
-    el.hidden = !msg;
-  }
-  $('btn-export').addEventListener('click', () => {
-    const v = session.valid;
-    if (v) download('velocurve-scene.json', JSON.stringify(v, null, 2) + '\n', 'application/json');
-  });
-  $('btn-import').addEventListener('click', () => $('file-import').click());
-  onFilePicked(
-    $('file-import'),
-    (text, name) => {
-      let scene;
-      try {
-        scene = JSON.parse(text);
-      } catch (e) {
-        session.fail(`scene: invalid JSON in ${name}: ${e.message}`);
-        return;
-      }
-      notice(`Imported ${name}.`);
+  wireExports({
+    session,
+    client,
+    current: () => current,
+    viewState,
+    onImport: (scene) => {
       preset = '';
       session.load(scene, { reframe: true }).then(() => panel.setPreset(''));
     },
-    (e) => session.fail(`scene: ${e.message}`),
-  );
-  async function exportText(type, name, mime, extra) {
-    if (!current) return;
-    try {
-      download(name, await client.exportText(type, session.text, extra), mime);
-    } catch (e) {
-      notice(`${type.toUpperCase()} export failed: ${e.message}`);
-    }
-  }
-  $('btn-csv').addEventListener('click', () => exportText('csv', 'velocurve-samples.csv', 'text/csv'));
-  $('btn-bvh').addEventListener('click', () =>
-    exportText('bvh', 'velocurve-velocity.bvh', 'text/plain', { sequence: 'velocity' }),
-  );
-  $('btn-share').addEventListener('click', async () => {
-    if (session.valid) writeHash(session.valid, viewState());
-    const url = location.href;
-    try {
-      await navigator.clipboard.writeText(url);
-      notice('Share link copied to the clipboard.');
-    } catch {
-      notice(`Copy this share link: ${url}`);
-    }
   });
 
   // ---- read-only view for tests and tooling -------------------------------------------------

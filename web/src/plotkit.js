@@ -132,6 +132,7 @@ export function drawAxes(ctx, f, { title = '', xLabel = '' } = {}) {
   ctx.fillStyle = PLOT_COLORS.curve;
   ctx.font = '600 10.5px system-ui, sans-serif';
   if (title) ctx.fillText(title, rect.x, rect.y - 2);
+  f.titleRight = rect.x + (title ? ctx.measureText(title).width : 0);
   ctx.font = '10px system-ui, sans-serif';
   ctx.fillStyle = PLOT_COLORS.text;
   if (xLabel) {
@@ -174,18 +175,32 @@ export function drawCursor(ctx, f, x) {
   ctx.stroke();
 }
 
-/** A legend above the plot's right edge: [[label, color], ...]. */
+/** A legend above the plot's right edge: [[label, color], ...]; when that would run into the
+ * title (a narrow plot), stacked inside the plot's top-right corner on a dark backing. */
 export function drawLegend(ctx, f, items) {
   ctx.save();
   ctx.font = '10px system-ui, sans-serif';
-  ctx.textBaseline = 'bottom';
   ctx.textAlign = 'right';
-  let x = f.rect.x + f.rect.w;
-  for (let i = items.length - 1; i >= 0; i--) {
-    const [label, color] = items[i];
-    ctx.fillStyle = color;
-    ctx.fillText(label, x, f.rect.y - 2);
-    x -= ctx.measureText(label).width + 10;
+  const widths = items.map(([label]) => ctx.measureText(label).width);
+  const total = widths.reduce((a, w) => a + w + 10, -10);
+  const right = f.rect.x + f.rect.w;
+  if (right - total >= (f.titleRight ?? f.rect.x) + 8) {
+    ctx.textBaseline = 'bottom';
+    let x = right;
+    for (let i = items.length - 1; i >= 0; i--) {
+      ctx.fillStyle = items[i][1];
+      ctx.fillText(items[i][0], x, f.rect.y - 2);
+      x -= widths[i] + 10;
+    }
+  } else {
+    const w = Math.max(...widths) + 8;
+    ctx.fillStyle = 'rgba(21, 23, 28, 0.85)';
+    ctx.fillRect(right - w - 2, f.rect.y + 2, w, 13 * items.length + 4);
+    ctx.textBaseline = 'top';
+    items.forEach(([label, color], i) => {
+      ctx.fillStyle = color;
+      ctx.fillText(label, right - 6, f.rect.y + 5 + 13 * i);
+    });
   }
   ctx.restore();
 }

@@ -109,7 +109,7 @@ export function createPlots(canvasV, canvasDs, canvasErr) {
     lo = Math.floor(Math.max(lo, hi - 14));
     hi = Math.ceil(hi + 0.1);
     fE = frameOf(rectOf(w, h), 0, duration, lo, hi);
-    drawAxes(ctx, fE, { title: 'error vs exact (log₁₀)', xLabel: 't [s]' });
+    drawAxes(ctx, fE, { title: 'log₁₀ error vs exact', xLabel: 't [s]' });
     const series = (a) => {
       const out = new Float64Array(2 * a.length);
       for (let i = 0; i < a.length; i++) {
@@ -121,8 +121,8 @@ export function createPlots(canvasV, canvasDs, canvasErr) {
     strokeSeries(ctx, fE, series(errP), 2, 0, 1, PLOT_COLORS.velocity, 1.5);
     strokeSeries(ctx, fE, series(errS), 2, 0, 1, PLOT_COLORS.curve, 1.5);
     drawLegend(ctx, fE, [
-      ['— position |p − p_exact|', PLOT_COLORS.velocity],
-      ['— timing (arc length)', PLOT_COLORS.curve],
+      ['— position', PLOT_COLORS.velocity],
+      ['— timing', PLOT_COLORS.curve],
     ]);
   });
   plotE.overlay = (ctx) => fE && drawCursor(ctx, fE, cursorT);
