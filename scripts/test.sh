@@ -49,5 +49,6 @@ step "a. format + lint (cargo fmt, clippy -D warnings, prettier)" lint
 step "b. cargo test --workspace --all-features" cargo test --workspace --all-features --quiet
 step "c. wasm-pack test --headless --chrome rust/wasm" wasm_browser_tests
 step "d. vite build + browser end-to-end tests" e2e
-step "e. benchmark harness smoke run (tiny sizes, no timing asserted)" node bench/run.mjs --smoke
+step "e. soak: 60 s of seeded random use with worker faults (seed 1; tests/soak)" node tests/soak/soak.mjs --seconds 60 --seed 1 --shrink-seconds 120 --out "${TMPDIR:-/tmp}/velocurve-soak-failure.json"
+step "f. benchmark harness smoke run (tiny sizes, no timing asserted)" node bench/run.mjs --smoke
 finish 0

@@ -37,17 +37,37 @@ const display = {
 };
 
 async function main() {
+  let session = null; // created below; the worker may die before
   const client = createClient({
     onBusy(b) {
       // The drawing of an answer runs after this callback: report idle once it is done.
       if (b) body.dataset.busy = 'true';
       else setTimeout(() => (body.dataset.busy = String(client.busy)), 0);
     },
+    // The worker died (a trap, an error, the browser stopped it) and a new one was started
+    // (client.js): say so; when nothing was pending, compute the scene again on the new worker.
+    // The draft, the valid scene, the field errors and the view are the page's: nothing is lost.
+    onRestart({ reason, resent, hung, gaveUp }) {
+      body.dataset.workerRestarts = String(client.restarts);
+      if (gaveUp) {
+        notice(`The computing worker keeps stopping (${reason}); edit the scene to try again.`);
+        return;
+      }
+      if (hung && !resent) {
+        // The scene it hung on is not sent again (it would hang again); the error says so.
+        notice(`The computing worker gave ${reason}; restarted it. Edit the scene to try again.`);
+        return;
+      }
+      notice(`The computing worker stopped (${reason}); restarted it and recomputed the scene.`);
+      if (!resent && session?.valid) session.refresh();
+    },
   });
   // The buffer layouts come from the core; every module reads them.
   setLayout(await client.layout());
 
-  const views = createViews($('gl'), [$('label-linear'), $('label-velocity')]);
+  const views = createViews($('gl'), [$('label-linear'), $('label-velocity')], {
+    onRest: () => saveViewSoon(),
+  });
   const objects = createObjects(views.scene);
   const arms = [
     createArm(views.scene, LAYER_LINEAR, COLORS.linear),
@@ -73,13 +93,17 @@ async function main() {
     },
     onFit: () => current && frameCamera(current),
   });
-  const session = createSession({
+  let timeline = null; // created below, shown by the session's render
+  session = createSession({
     client,
     panel,
     alertEl: $('error'),
     drawn,
     onDrawn: (b, { reframe }) => draw(b, reframe),
     onError: () => {},
+    // A draft the core refused as a whole (nothing drawn) still shows its fps and duration as
+    // typed: found by the soak (a reload brought back 24 and 2 next to "fps: … got 2000").
+    onRender: (d) => timeline?.showTiming(d.fps, d.duration),
   });
   const editor = createSpeedEditor($('speed'), {
     onChange: (speed) => {
@@ -99,7 +123,7 @@ async function main() {
     editor.setTime(t);
     saveViewSoon();
   }
-  const timeline = createTimeline($('timeline'), {
+  timeline = createTimeline($('timeline'), {
     onFrame,
     onTiming: (key, text) => {
       preset = '';
@@ -434,6 +458,28 @@ async function main() {
           stats: current?.stats ? [...current.stats] : null,
           preset,
           view: viewState(),
+          wasmMemory: current?.memory ?? 0,
+          workerRestarts: client.restarts,
+        };
+      },
+      /** The part of `state` that does not grow with the scene (no positions, arm, knots): cheap
+       * to read on every step of the soak, also with 100,000 frames. */
+      get summary() {
+        return {
+          revision: session.revision,
+          busy: client.busy,
+          error: $('error').hidden ? '' : $('error').textContent,
+          notice: $('notice').hidden ? '' : $('notice').textContent,
+          scene: session.valid && structuredClone(session.valid),
+          draft: session.draft && structuredClone(session.draft),
+          count: current?.count ?? 0,
+          frame: timeline.frame,
+          playing: timeline.playing,
+          preset,
+          view: viewState(),
+          knots: editor.knotClientPositions(),
+          wasmMemory: current?.memory ?? 0,
+          workerRestarts: client.restarts,
         };
       },
       /** Every string in the last bundle outside its `scene` object, with its path: the core
@@ -449,6 +495,10 @@ async function main() {
         walk(current, '');
         return out;
       },
+      /** Fault injection (client.js), only when the page was opened with test hooks. */
+      faults: client.faults,
+      /** The worker's wasm memory in bytes (a new worker starts small). */
+      wasmMemory: () => client.memory(),
       /** Client coordinates of world point `xyz` in view 0 (linear) or 1 (velocity). */
       project(xyz, view) {
         const p = new THREE.Vector3(...xyz).project(views.camera);
@@ -517,6 +567,7 @@ async function main() {
         performance.mark('velocurve:first-frame');
       }
     });
+    performance.mark('velocurve:ready'); // the end of the start-up, for the soak's trace
     body.dataset.ready = 'true';
   }
   return start();

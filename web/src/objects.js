@@ -23,6 +23,11 @@ export const COLORS = {
 /** Curve lines kept ready: the core traces at most 64 components (trace::MAX_COMPONENTS). */
 const MAX_COMPONENTS = 64;
 const MAX_SINGULAR = 64;
+/** Most sample markers drawn per sequence (and ghosts): a longer sequence shows every k-th
+ * sample, plus the current one. At that density the markers overlap anyway; drawing all of
+ * them (100,000 frames: 200,000 spheres, 300,000 with the ghosts of a Taylor method) made one
+ * frame of software WebGL take over a minute, found by the soak (tests/soak). */
+export const MAX_MARKERS = 4000;
 
 function surfaceMaterial(color) {
   return new THREE.MeshLambertMaterial({
@@ -119,7 +124,7 @@ export function createObjects(scene) {
   ]) {
     markers[name] = markerMesh(markerGeo, markerMat, 256, layer);
     scene.add(markers[name]);
-    seq[name] = { xyz: new Float64Array(0), unreached: null, current: -1 };
+    seq[name] = { xyz: new Float64Array(0), unreached: null, current: -1, k: 1, shown: 0 };
   }
   let radius = 0.01;
 
@@ -134,9 +139,12 @@ export function createObjects(scene) {
   ghosts.count = 0;
   scene.add(ghosts);
 
-  /** Ghost markers at `xyz` (the exact samples), or none when `xyz` is null. */
+  /** Ghost markers at `xyz` (the exact samples; every k-th beyond MAX_MARKERS), or none when
+   * `xyz` is null. */
   function setGhosts(xyz, r) {
-    const n = xyz ? xyz.length / 3 : 0;
+    const all = xyz ? xyz.length / 3 : 0;
+    const k = Math.max(1, Math.ceil(all / MAX_MARKERS));
+    const n = Math.ceil(all / k);
     if (ghosts.instanceMatrix.count < n) {
       const bigger = markerMesh(ghosts.geometry, ghostMat, Math.max(n, 2 * ghosts.instanceMatrix.count), 0);
       bigger.layers.mask = ghosts.layers.mask;
@@ -146,7 +154,8 @@ export function createObjects(scene) {
       ghosts = bigger;
     }
     for (let i = 0; i < n; i++) {
-      m4.makeScale(r, r, r).setPosition(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+      const j = 3 * i * k;
+      m4.makeScale(r, r, r).setPosition(xyz[j], xyz[j + 1], xyz[j + 2]);
       ghosts.setMatrixAt(i, m4);
     }
     ghosts.count = n;
@@ -194,24 +203,29 @@ export function createObjects(scene) {
   const m4 = new THREE.Matrix4();
   const color = new THREE.Color();
 
-  function placeMarker(name, i, highlighted) {
+  /** Draw sample `i` of sequence `name` in instance `slot`: sample i·k is instance i, and with
+   * k > 1 (a long sequence) the current sample gets an instance of its own after the others. */
+  function placeMarker(name, i, highlighted, slot = i / seq[name].k) {
     const s = seq[name];
     const r = highlighted ? radius * 1.7 : radius;
     const p = s.xyz;
     m4.makeScale(r, r, r).setPosition(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
     const mesh = markers[name];
-    mesh.setMatrixAt(i, m4);
+    mesh.setMatrixAt(slot, m4);
     let hex = COLORS[name];
     if (s.unreached && s.unreached[i]) hex = COLORS.unreached;
     if (highlighted) hex = s.unreached && s.unreached[i] ? COLORS.unreached : COLORS.current;
-    mesh.setColorAt(i, color.setHex(hex));
+    mesh.setColorAt(slot, color.setHex(hex));
   }
 
   /** Place one marker per sample of sequence `name` (xyz Float64Array). `unreached`
    * (Uint8Array or null) marks the frames whose target the arm cannot reach. */
   function setMarkers(name, xyz, r, unreached = null) {
     radius = r;
-    const n = xyz.length / 3;
+    const all = xyz.length / 3;
+    const k = Math.max(1, Math.ceil(all / MAX_MARKERS));
+    const shown = Math.ceil(all / k);
+    const n = k > 1 ? shown + 1 : shown; // the current sample's own instance
     let mesh = markers[name];
     if (mesh.instanceMatrix.count < n) {
       const bigger = markerMesh(markerGeo, markerMat, Math.max(n, 2 * mesh.instanceMatrix.count), 0);
@@ -225,9 +239,12 @@ export function createObjects(scene) {
     const s = seq[name];
     s.xyz = xyz;
     s.unreached = unreached;
-    if (s.current >= n) s.current = -1;
-    for (let i = 0; i < n; i++) placeMarker(name, i, i === s.current);
-    mesh.count = n;
+    s.k = k;
+    s.shown = shown;
+    if (s.current >= all) s.current = -1;
+    for (let i = 0; i < shown; i++) placeMarker(name, i * k, k === 1 && i === s.current);
+    mesh.count = k > 1 && s.current >= 0 ? n : shown;
+    if (k > 1 && s.current >= 0) placeMarker(name, s.current, true, shown);
     mesh.instanceMatrix.needsUpdate = true;
     mesh.instanceColor.needsUpdate = true;
   }
@@ -238,9 +255,16 @@ export function createObjects(scene) {
       const s = seq[name];
       const count = s.xyz.length / 3;
       if (s.current === n) continue;
-      if (s.current >= 0 && s.current < count) placeMarker(name, s.current, false);
-      s.current = n < count ? n : -1;
-      if (s.current >= 0) placeMarker(name, s.current, true);
+      if (s.k === 1) {
+        if (s.current >= 0 && s.current < count) placeMarker(name, s.current, false);
+        s.current = n < count ? n : -1;
+        if (s.current >= 0) placeMarker(name, s.current, true);
+      } else {
+        // A long sequence: the current sample has the instance after the thinned-out ones.
+        s.current = n >= 0 && n < count ? n : -1;
+        if (s.current >= 0) placeMarker(name, s.current, true, s.shown);
+        markers[name].count = s.current >= 0 ? s.shown + 1 : s.shown;
+      }
       markers[name].instanceMatrix.needsUpdate = true;
       markers[name].instanceColor.needsUpdate = true;
     }

@@ -143,6 +143,49 @@ export function drawAxes(ctx, f, { title = '', xLabel = '' } = {}) {
   ctx.restore();
 }
 
+/** Add to the current path of `ctx` the polyline of plot frame `f` through the data points
+ * (X[xo + i·xs], Y[yo + i·ys]), i < n, x not decreasing. A long series (more than 4 points
+ * per pixel column: 100,000 frames) is drawn as what the eye sees of it, per pixel column its
+ * first, lowest, highest and last point, in one pass over the typed arrays: the canvas would
+ * otherwise spend seconds stroking a path of hundreds of thousands of vertices (found by the
+ * soak, tests/soak: 15 s of a blocked page for a 100,000-frame scene). */
+export function polyline(ctx, f, n, X, xo, xs, Y, yo, ys) {
+  if (n < 1) return;
+  const { rect } = f;
+  if (n <= 4 * Math.max(rect.w, 1)) {
+    ctx.moveTo(f.px(X[xo]), f.py(Y[yo]));
+    for (let i = 1; i < n; i++) ctx.lineTo(f.px(X[xo + i * xs]), f.py(Y[yo + i * ys]));
+    return;
+  }
+  const sx = rect.w / (f.x1 - f.x0 || 1);
+  const x0 = f.x0;
+  let col = Math.floor((X[xo] - x0) * sx);
+  let first = Y[yo];
+  let lo = first;
+  let hi = first;
+  let last = first;
+  ctx.moveTo(rect.x + col, f.py(first));
+  const flush = () => {
+    const px = rect.x + col;
+    ctx.lineTo(px, f.py(first));
+    ctx.lineTo(px, f.py(lo));
+    ctx.lineTo(px, f.py(hi));
+    ctx.lineTo(px, f.py(last));
+  };
+  for (let i = 1; i < n; i++) {
+    const c = Math.floor((X[xo + i * xs] - x0) * sx);
+    const v = Y[yo + i * ys];
+    if (c !== col) {
+      flush();
+      col = c;
+      first = lo = hi = v;
+    } else if (v < lo) lo = v;
+    else if (v > hi) hi = v;
+    last = v;
+  }
+  flush();
+}
+
 /** Stroke a polyline through (xs[i], ys[i]) given as a strided Float64Array. */
 export function strokeSeries(ctx, f, data, stride, xi, yi, color, width = 1.5) {
   const n = Math.floor(data.length / stride);
@@ -154,12 +197,7 @@ export function strokeSeries(ctx, f, data, stride, xi, yi, color, width = 1.5) {
   ctx.strokeStyle = color;
   ctx.lineWidth = width;
   ctx.beginPath();
-  for (let i = 0; i < n; i++) {
-    const x = f.px(data[i * stride + xi]);
-    const y = f.py(data[i * stride + yi]);
-    if (i === 0) ctx.moveTo(x, y);
-    else ctx.lineTo(x, y);
-  }
+  polyline(ctx, f, n, data, xi, stride, data, yi, stride);
   ctx.stroke();
   ctx.restore();
 }

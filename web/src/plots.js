@@ -8,6 +8,7 @@ import {
   drawAxes,
   drawLegend,
   strokeSeries,
+  polyline,
   drawCursor,
   PLOT_COLORS,
 } from './plotkit.js';
@@ -74,11 +75,17 @@ export function createPlots(canvasV, canvasDs, canvasErr) {
       ctx.strokeStyle = color;
       ctx.lineWidth = 1.5;
       ctx.beginPath();
-      for (let i = 0; i < c.length; i++) {
-        const y = fD.py(c[i]);
-        if (i === 0) ctx.moveTo(fD.px(tV[i]), y);
-        else ctx.lineTo(fD.px(tV[i]), y);
-        ctx.lineTo(fD.px(tV[i + 1]), y);
+      if (c.length <= 2 * fD.rect.w) {
+        // Steps: frame i's Δs from tᵢ to tᵢ₊₁.
+        for (let i = 0; i < c.length; i++) {
+          const y = fD.py(c[i]);
+          if (i === 0) ctx.moveTo(fD.px(tV[i]), y);
+          else ctx.lineTo(fD.px(tV[i]), y);
+          ctx.lineTo(fD.px(tV[i + 1]), y);
+        }
+      } else {
+        // More frames than pixels: the steps are too narrow to see; draw the values.
+        polyline(ctx, fD, c.length, tV, 0, 1, c, 0, 1);
       }
       ctx.stroke();
       ctx.restore();
@@ -94,14 +101,16 @@ export function createPlots(canvasV, canvasDs, canvasErr) {
   let fE = null;
   const plotE = createLayeredCanvas(canvasErr, (ctx, w, h) => {
     if (!data?.errT) return;
-    const { errT, errP, errS, duration } = data;
+    const { errT, logP, logS, duration } = data;
+    // log10 of the errors (0 → −Infinity: drawn at the bottom), over at most 14 decades.
     let lo = Infinity;
     let hi = -Infinity;
-    for (const a of [errP, errS]) {
-      for (const x of a) {
-        if (x > 0) {
-          lo = Math.min(lo, Math.log10(x));
-          hi = Math.max(hi, Math.log10(x));
+    for (const a of [logP, logS]) {
+      for (let i = 0; i < a.length; i++) {
+        const x = a[i];
+        if (x > -Infinity) {
+          if (x < lo) lo = x;
+          if (x > hi) hi = x;
         }
       }
     }
@@ -111,15 +120,25 @@ export function createPlots(canvasV, canvasDs, canvasErr) {
     fE = frameOf(rectOf(w, h), 0, duration, lo, hi);
     drawAxes(ctx, fE, { title: 'log₁₀ error vs exact', xLabel: 't [s]' });
     const series = (a) => {
-      const out = new Float64Array(2 * a.length);
-      for (let i = 0; i < a.length; i++) {
-        out[2 * i] = errT[i];
-        out[2 * i + 1] = a[i] > 0 ? Math.max(Math.log10(a[i]), lo) : lo;
-      }
+      const out = new Float64Array(a.length);
+      for (let i = 0; i < a.length; i++) out[i] = a[i] > lo ? a[i] : lo;
       return out;
     };
-    strokeSeries(ctx, fE, series(errP), 2, 0, 1, PLOT_COLORS.velocity, 1.5);
-    strokeSeries(ctx, fE, series(errS), 2, 0, 1, PLOT_COLORS.curve, 1.5);
+    for (const [a, color] of [
+      [logP, PLOT_COLORS.velocity],
+      [logS, PLOT_COLORS.curve],
+    ]) {
+      ctx.save();
+      ctx.beginPath();
+      ctx.rect(fE.rect.x, fE.rect.y, fE.rect.w, fE.rect.h);
+      ctx.clip();
+      ctx.strokeStyle = color;
+      ctx.lineWidth = 1.5;
+      ctx.beginPath();
+      polyline(ctx, fE, a.length, errT, 0, 1, series(a), 0, 1);
+      ctx.stroke();
+      ctx.restore();
+    }
     drawLegend(ctx, fE, [
       ['— position', PLOT_COLORS.velocity],
       ['— timing', PLOT_COLORS.curve],
@@ -135,16 +154,16 @@ export function createPlots(canvasV, canvasDs, canvasErr) {
     const hasErr = fe && fe.length > 0;
     canvasErr.closest('figure').hidden = !hasErr;
     let errT = null;
-    let errP = null;
-    let errS = null;
+    let logP = null;
+    let logS = null;
     if (hasErr) {
       const n = fe.length / E.Stride;
       errT = velocity.t.subarray(0, n);
-      errP = new Float64Array(n);
-      errS = new Float64Array(n);
+      logP = new Float64Array(n);
+      logS = new Float64Array(n);
       for (let i = 0; i < n; i++) {
-        errP[i] = fe[i * E.Stride + E.Position];
-        errS[i] = fe[i * E.Stride + E.Timing];
+        logP[i] = Math.log10(fe[i * E.Stride + E.Position]);
+        logS[i] = Math.log10(fe[i * E.Stride + E.Timing]);
       }
     }
     const vLin = new Float64Array(linear.t.length).fill(Math.abs(length) / scene.duration);
@@ -159,8 +178,8 @@ export function createPlots(canvasV, canvasDs, canvasErr) {
       length,
       duration: scene.duration,
       errT,
-      errP,
-      errS,
+      logP,
+      logS,
     };
     plotV.redraw();
     plotD.redraw();

@@ -17,7 +17,7 @@ const CURVE_KEY = /^(surfaces\.[gq]|params(\..*)?)$/;
 /** Most fields reverted in one recompute (each is one more core call). */
 const MAX_REVERTS = 12;
 
-export function createSession({ client, panel, alertEl, drawn, onDrawn, onError }) {
+export function createSession({ client, panel, alertEl, drawn, onDrawn, onError, onRender = () => {} }) {
   let draft = null; // the scene as edited (may be invalid)
   let valid = null; // the last scene the core accepted (normalised by the core)
   let text = null; // the scene text the drawn bundle was solved from (for the exports)
@@ -25,10 +25,12 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError 
   let fieldErrors = new Map(); // field key → message
   let general = ''; // the error that belongs to no one field
   const locks = { bounds: false, arm: false };
+  let lastRevert = false; // how the draft was last sent (an edit, or a whole scene)
 
   function render() {
     try {
       panel.render(draft);
+      onRender(draft); // the fields outside the panel (fps, duration)
     } catch (e) {
       // A hostile scene may not even fill the form; the core still says what is wrong with it.
       console.warn('velocurve: could not show the scene in the form:', e);
@@ -52,7 +54,8 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError 
   /** Send the draft; draw the answer unless a newer edit superseded it. With `revert`, a bad
    * field is shown at its input and the rest computed with its last valid value.
    * Resolves the client's answer ({bundle} | {error, field} | {stale}). */
-  async function submit({ reframe = false, revert = false } = {}) {
+  async function submit({ reframe = false, revert = false, refresh = false } = {}) {
+    lastRevert = revert;
     const user = draft;
     let sent = draft;
     const errors = new Map();
@@ -72,18 +75,23 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError 
       }
     }
     revision++;
+    // A refresh (the same draft on a new worker) keeps the messages shown, also one of the page
+    // itself (an unreadable file), found by the soak: a refresh must change nothing.
+    const shown = refresh ? { fieldErrors, general } : null;
     if (res.error !== undefined) {
       // Nothing to compute: the last valid scene stays drawn, the draft keeps what was typed.
       fieldErrors = revert ? errors : new Map();
       const key = fieldKey(res.field);
       if (key && revert) fieldErrors.set(key, res.error);
       general = key && revert ? '' : res.error;
+      if (shown) ({ fieldErrors, general } = shown);
       showFieldErrors(fieldErrors, general, alertEl);
       if (valid) saveDraft(user, valid);
       onError(res);
     } else {
       fieldErrors = errors;
       general = '';
+      if (shown) ({ fieldErrors, general } = shown);
       showFieldErrors(fieldErrors, general, alertEl);
       text = sceneText(sent);
       valid = res.bundle.scene;
@@ -126,6 +134,10 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError 
     },
     get revision() {
       return revision;
+    },
+    /** Compute the draft again (a new worker after the old one died): same fields, same errors. */
+    refresh() {
+      return draft ? submit({ revert: lastRevert, refresh: true }) : Promise.resolve({ stale: true });
     },
     /** A message of the page itself (an unreadable file): shown as the general error. */
     fail(message) {

@@ -11,7 +11,9 @@ const NARROW = 720; // px: below this width the views stack vertically
 const CLEAR = 0x15171c;
 const VIEW_DIR = new THREE.Vector3(0.75, -1.0, 0.62).normalize();
 
-export function createViews(canvas, labels) {
+/** `onRest()` is called when the camera comes to rest after it moved (a drag and its damping,
+ * keys) or was framed again after a resize: the page saves the view then (main.js). */
+export function createViews(canvas, labels, { onRest = () => {} } = {}) {
   const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
   renderer.setClearColor(CLEAR, 1);
   renderer.setScissorTest(true);
@@ -59,7 +61,10 @@ export function createViews(canvas, labels) {
       el.style.left = `${rects[i].x + 8}px`;
       el.style.top = `${rects[i].y + 8}px`;
     });
-    refit?.();
+    if (refit) {
+      refit();
+      onRest();
+    }
     dirty = true;
   }
 
@@ -197,8 +202,15 @@ export function createViews(canvas, labels) {
   }
 
   /** One animation-loop step: draw both views if needed. */
+  let moving = false;
   function update() {
     const moved = controls.update();
+    if (moved) moving = true;
+    else if (moving) {
+      // The camera came to rest (the damping after a drag ends later than the drag).
+      moving = false;
+      onRest();
+    }
     if (!moved && !dirty) return;
     dirty = false;
     render();

@@ -1,8 +1,13 @@
 // The module Web Worker that owns the wasm core: the ONLY module importing the wasm package.
 // Messages in:  {id, type: 'compute', sceneJson, have: {meshKey, traceKey}}
 //               {id, type: 'bvh' | 'csv', sceneJson, sequence?}   {id, type: 'layout'}
+//               {id, type: 'memory'}
 // Messages out: {id, bundle} (typed arrays transferred) | {id, text} | {id, layout}
-//               | {id, error, field}
+//               | {id, memory} (bytes of wasm memory) | {id, error, field}
+//               | {id, fatal}: the core trapped (a WebAssembly.RuntimeError, e.g. a Rust panic);
+//                 the worker then closes itself, and the page starts a new one (client.js)
+//               | {type: 'alive', name}: sent once the worker holds the Web Lock named after
+//                 itself (self.name), which the browser releases when the worker is gone
 // A compute is ONE core call, `solve`, then getters: the bundle carries everything the page
 // draws, so playback needs no wasm call. Meshes and components are sent only when their key
 // (computed by the core) differs from what the page already draws.
@@ -59,13 +64,86 @@ function counted(obj, isHandle) {
   });
 }
 
-const ready = init().then(() => counted(new Velocurve(), true));
+/** The wasm instance's exports (for its memory) and the counted core handle. */
+let wasm = null;
+const ready = init().then((exports) => {
+  wasm = exports;
+  return counted(new Velocurve(), true);
+});
+
+// Hold a lock for as long as this worker lives: the page waits for it to notice a worker that
+// the browser (or the page) stopped without any event.
+if (self.name && self.navigator?.locks) {
+  navigator.locks.request(self.name, () => {
+    self.postMessage({ type: 'alive', name: self.name });
+    return new Promise(() => {});
+  });
+}
+
+// ---- fault injection (test only) ------------------------------------------------------------
+// {type: 'crash', mode} is honoured only after {type: 'test-hooks'}, which client.js sends only
+// when the page was opened with window.__velocurveTestHooks set (the e2e tests and the soak).
+let hooks = false;
+const armed = { trap: 0, close: 0, hang: 0 };
+/** A genuine wasm trap ('unreachable', what a Rust panic becomes in wasm), from a tiny module. */
+function trap() {
+  // (module (func (export "f") unreachable))
+  const bytes = Uint8Array.of(
+    0,
+    97,
+    115,
+    109,
+    1,
+    0,
+    0,
+    0,
+    1,
+    4,
+    1,
+    96,
+    0,
+    0,
+    3,
+    2,
+    1,
+    0,
+    7,
+    5,
+    1,
+    1,
+    102,
+    0,
+    0,
+    10,
+    5,
+    1,
+    3,
+    0,
+    0,
+    11,
+  );
+  new WebAssembly.Instance(new WebAssembly.Module(bytes)).exports.f();
+}
+function crash({ mode, count = 1, ms = 0 }) {
+  if (mode === 'trap') armed.trap = count;
+  else if (mode === 'close') armed.close = 1;
+  else if (mode === 'hang') armed.hang = ms;
+  else if (mode === 'throw')
+    setTimeout(() => {
+      throw new Error('velocurve test fault: an uncaught error in the worker');
+    });
+  else throw new Error(`unknown crash mode '${mode}'`);
+}
 
 /** The last solved scene's text and bundle, for exports of the scene on screen. */
 let last = { sceneJson: null, bundle: null };
 
 /** Solve `sceneJson` (one core call). Throws the core's Error (with .field) on bad input. */
 function solve(core, sceneJson) {
+  if (armed.trap > 0) {
+    armed.trap--;
+    trap();
+  }
   const bundle = core.solve(sceneJson);
   last.bundle?.free();
   last = { sceneJson, bundle };
@@ -153,6 +231,7 @@ function compute(core, { sceneJson, have }) {
     stats: Array.from(b.stats()),
     hasBvh: true,
     calls,
+    memory: wasm.memory.buffer.byteLength,
   };
 }
 
@@ -174,7 +253,23 @@ self.onmessage = async ({ data: msg }) => {
     const core = await ready;
     if (msg.type === 'compute') {
       const bundle = compute(core, msg);
+      if (armed.hang > 0) {
+        const until = performance.now() + armed.hang;
+        armed.hang = 0;
+        while (performance.now() < until);
+      }
+      if (armed.close > 0) {
+        armed.close = 0;
+        self.close(); // computed, but gone before answering
+        return;
+      }
       self.postMessage({ id: msg.id, bundle }, [...transferables(bundle)]);
+    } else if (msg.type === 'memory') {
+      self.postMessage({ id: msg.id, memory: wasm.memory.buffer.byteLength });
+    } else if (msg.type === 'test-hooks') {
+      hooks = true;
+    } else if (msg.type === 'crash' && hooks) {
+      crash(msg);
     } else if (msg.type === 'layout') {
       self.postMessage({ id: msg.id, layout: LAYOUT });
     } else if (msg.type === 'bvh') {
@@ -186,6 +281,13 @@ self.onmessage = async ({ data: msg }) => {
       throw new Error(`unknown message type '${msg.type}'`);
     }
   } catch (e) {
+    if (e instanceof WebAssembly.RuntimeError) {
+      // A trap leaves the instance in an unknown state (a borrow held, the allocator mid-way):
+      // say so, and let the page start a fresh worker.
+      self.postMessage({ id: msg.id, fatal: `${e.name}: ${e.message}` });
+      self.close();
+      return;
+    }
     self.postMessage({ id: msg.id, error: e?.message ?? String(e), field: e?.field ?? null });
   }
 };
