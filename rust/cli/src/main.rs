@@ -1,4 +1,4 @@
-//! `velocurve`: scene file in, samples (JSON or CSV) or BVH out. Every command solves the
+//! `velocurve`: scene file in, samples (JSON or CSV), BVH or binary glTF out. Every command solves the
 //! scene once ([`Scene::solve`]) and prints one of the solution's writers.
 //!
 //! Exit codes: 0 success; 2 bad input, including a scene file that cannot be read (one line on
@@ -7,14 +7,21 @@
 
 use std::io::{Read, Write};
 use std::process::ExitCode;
-use velocurve_core::{Scene, Sequence};
+use velocurve_core::bvh::Up;
+use velocurve_core::gltf::GltfOptions;
+use velocurve_core::{Mesher, Scene, Sequence};
 
 const HELP: &str = "velocurve: velocity interpolation along implicit curves g = q = 0
 
 USAGE:
     velocurve sample SCENE.json [--format json|csv]   both sample sequences (velocity, linear)
-    velocurve bvh SCENE.json [--sequence velocity|linear]
-                                                      the arm's motion as BVH (default: velocity)
+    velocurve bvh SCENE.json [--sequence velocity|linear] [--up z|y]
+                                                      the arm's motion as BVH (default: velocity,
+                                                      scene axes; --up y: (x, y, z) -> (x, z, -y))
+    velocurve gltf SCENE.json [-o FILE] [--no-surfaces]
+                                                      binary glTF 2.0 (.glb), y-up: both arms
+                                                      animated, curve, samples, surfaces; to
+                                                      standard output without -o
     velocurve validate SCENE.json                     check a scene; prints 'ok' or the error
     velocurve --help                                  this text
 
@@ -30,6 +37,8 @@ EXIT CODES:
 enum Failure {
     Usage(String),
     Input(String),
+    /// The output could not be written (exit code 1).
+    Output(String),
 }
 
 fn read_scene(path: &str) -> Result<String, Failure> {
@@ -55,6 +64,7 @@ fn run(args: &[String]) -> Result<String, Failure> {
             let mut path = None;
             let mut format = "json".to_string();
             let mut sequence = "velocity".to_string();
+            let mut up = Up::Z;
             let mut it = args[1..].iter();
             while let Some(a) = it.next() {
                 match a.as_str() {
@@ -70,6 +80,11 @@ fn run(args: &[String]) -> Result<String, Failure> {
                             .next()
                             .cloned()
                             .ok_or_else(|| Failure::Usage("--sequence needs velocity or linear".into()))?
+                    }
+                    "--up" if cmd == Some("bvh") => {
+                        let a = it.next().map(String::as_str).unwrap_or("");
+                        up = Up::parse(a)
+                            .ok_or_else(|| Failure::Usage(format!("--up needs z or y, got '{a}'")))?
                     }
                     f if f.starts_with("--") => return Err(Failure::Usage(format!("unknown option '{f}'"))),
                     p => {
@@ -93,15 +108,56 @@ fn run(args: &[String]) -> Result<String, Failure> {
             })?;
             let solution = scene.solve().map_err(|e| Failure::Input(e.to_string()))?;
             if cmd == Some("bvh") {
-                Ok(solution.bvh(sequence))
+                Ok(solution.bvh_up(sequence, up))
             } else if format == "csv" {
                 Ok(solution.to_csv())
             } else {
                 Ok(format!("{}\n", solution.to_json()))
             }
         }
+        Some("gltf") => gltf(&args[1..]),
         Some(other) => Err(Failure::Usage(format!("unknown command '{other}' (try velocurve --help)"))),
     }
+}
+
+/// `velocurve gltf SCENE.json [-o FILE] [--no-surfaces]`: writes the binary file itself (to FILE
+/// or standard output) and returns no text.
+fn gltf(args: &[String]) -> Result<String, Failure> {
+    let (mut path, mut out, mut options) = (None, None, GltfOptions::default());
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "-o" | "--output" => {
+                out =
+                    Some(it.next().cloned().ok_or_else(|| Failure::Usage(format!("{a} needs a file name")))?)
+            }
+            "--no-surfaces" => options.surfaces = false,
+            f if f.starts_with("--") || (f.starts_with('-') && f != "-") => {
+                return Err(Failure::Usage(format!("unknown option '{f}'")))
+            }
+            p => {
+                if path.replace(p.to_string()).is_some() {
+                    return Err(Failure::Usage("give exactly one SCENE.json".into()));
+                }
+            }
+        }
+    }
+    let path = path.ok_or_else(|| Failure::Usage("missing SCENE.json (or '-' for stdin)".into()))?;
+    let scene = Scene::from_json_str(&read_scene(&path)?).map_err(|e| Failure::Input(e.to_string()))?;
+    let solution = scene.solve().map_err(|e| Failure::Input(e.to_string()))?;
+    let bytes = solution.gltf(&mut Mesher::default(), &options).map_err(|e| Failure::Input(e.to_string()))?;
+    match out {
+        Some(file) => {
+            std::fs::write(&file, &bytes).map_err(|e| Failure::Output(format!("cannot write {file}: {e}")))
+        }
+        None => {
+            let mut o = std::io::stdout().lock();
+            o.write_all(&bytes)
+                .and_then(|_| o.flush())
+                .map_err(|e| Failure::Output(format!("standard output: {e}")))
+        }
+    }?;
+    Ok(String::new())
 }
 
 fn main() -> ExitCode {
@@ -117,6 +173,10 @@ fn main() -> ExitCode {
         Err(Failure::Usage(m)) | Err(Failure::Input(m)) => {
             eprintln!("velocurve: {m}");
             ExitCode::from(2)
+        }
+        Err(Failure::Output(m)) => {
+            eprintln!("velocurve: {m}");
+            ExitCode::from(1)
         }
     }
 }

@@ -22,13 +22,64 @@
 //! Invariant: `parse(write(cfg, poses, fps)).fk(i)` = `[shoulder, elbow, wrist, tip]` of `poses[i]`
 //! within 1e-9 for scenes of moderate size (angles are written to 1e-12°).
 //!
-//! Coordinates are the scene's own: the scene has no intrinsic up. three.js and Blender's BVH
-//! importer treat Y as up unless told otherwise, so a scene drawn with Z up shows lying on its
-//! back there; rotate it in the viewer (or use Blender's import axis options).
+//! Axes ([`Up`]): by default ([`Up::Z`]) coordinates are the scene's own, which are z-up (the
+//! page draws them so). three.js and Blender's BVH importer treat Y as up unless told otherwise,
+//! so such a file shows lying on its back there. [`Up::Y`] writes the same motion turned by −90°
+//! about x, (x, y, z) ↦ (x, z, −y) — glTF's convention too ([`crate::gltf`]) — offsets, root
+//! positions and rotations alike (q ↦ r·q·r⁻¹, r = Rx(−90°)); the Euler angles are those of the
+//! turned rotations. Invariant: `parse(write_up(cfg, poses, fps, Up::Y)).fk(i)` =
+//! `Up::Y.point` of the joints of `poses[i]` within 1e-9.
 
-use crate::ik::{ArmConfig, ArmPose, EULER_CHANNELS};
+use crate::ik::{quat_to_euler, ArmConfig, ArmPose, EULER_CHANNELS};
+use crate::solve::{Sequence, Solution};
 use crate::Error;
 use glam::{DQuat, DVec3};
+
+/// Which scene axis a file's "up" is: the coordinates as they are (z-up, [`Up::Z`]) or turned so
+/// that the scene's z is the file's y ([`Up::Y`]: (x, y, z) ↦ (x, z, −y), a rotation by −90°
+/// about x, so lengths, angles and handedness are kept).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Up {
+    /// The scene's coordinates unchanged (z is up).
+    #[default]
+    Z,
+    /// y-up: (x, y, z) ↦ (x, z, −y), as three.js, Blender's importers and glTF expect.
+    Y,
+}
+
+impl Up {
+    /// `"z"` or `"y"`.
+    pub fn parse(s: &str) -> Option<Up> {
+        match s {
+            "z" | "Z" => Some(Up::Z),
+            "y" | "Y" => Some(Up::Y),
+            _ => None,
+        }
+    }
+
+    /// A point or direction in the file's axes.
+    pub fn point(self, v: DVec3) -> DVec3 {
+        match self {
+            Up::Z => v,
+            Up::Y => DVec3::new(v.x, v.z, -v.y),
+        }
+    }
+
+    /// A rotation in the file's axes: r·q·r⁻¹, whose axis is `point(axis of q)` and whose angle
+    /// is q's.
+    pub fn rotation(self, q: DQuat) -> DQuat {
+        let v = self.point(DVec3::new(q.x, q.y, q.z));
+        DQuat::from_xyzw(v.x, v.y, v.z, q.w)
+    }
+}
+
+impl Solution {
+    /// The arm's motion along `seq` as a BVH file in the axes `up` ([`Solution::bvh`] is
+    /// `bvh_up(seq, Up::Z)`).
+    pub fn bvh_up(&self, seq: Sequence, up: Up) -> String {
+        write_up(&self.arm.config, self.poses(seq), self.scene.fps, up)
+    }
+}
 
 /// A parsed BVH file.
 #[derive(Clone, Debug, PartialEq)]
@@ -57,9 +108,14 @@ const CHANNELS: [&str; 6] = ["Xposition", "Yposition", "Zposition", "Xrotation",
 /// The BVH text for `poses` at `fps` frames per second (30 when fps is not a positive number).
 /// Non-finite values are written as 0.
 pub fn write(cfg: &ArmConfig, poses: &[ArmPose], fps: f64) -> String {
+    write_up(cfg, poses, fps, Up::Z)
+}
+
+/// [`write()`] in the axes `up` (see [`Up`]).
+pub fn write_up(cfg: &ArmConfig, poses: &[ArmPose], fps: f64, up: Up) -> String {
     let num = |x: f64| if x.is_finite() && x != 0.0 { format!("{x:.12}") } else { format!("{:.12}", 0.0) };
     let v3 = |v: DVec3| format!("{} {} {}", num(v.x), num(v.y), num(v.z));
-    let [o0, o1, o2] = cfg.rest_offsets();
+    let [o0, o1, o2] = cfg.rest_offsets().map(|o| up.point(o));
     let rot = EULER_CHANNELS.join(" ");
     let fps = if fps.is_finite() && fps > 0.0 { fps } else { 30.0 };
     let mut out = vec![
@@ -88,8 +144,12 @@ pub fn write(cfg: &ArmConfig, poses: &[ArmPose], fps: f64) -> String {
         format!("Frame Time: {}", 1.0 / fps),
     ];
     for p in poses {
-        let mut vals = vec![p.shoulder.x, p.shoulder.y, p.shoulder.z];
-        vals.extend(p.euler_deg.iter().flatten());
+        let s = up.point(p.shoulder);
+        let mut vals = vec![s.x, s.y, s.z];
+        match up {
+            Up::Z => vals.extend(p.euler_deg.iter().flatten()),
+            Up::Y => vals.extend(p.rotations.iter().flat_map(|&q| quat_to_euler(up.rotation(q)))),
+        }
         out.push(vals.into_iter().map(num).collect::<Vec<_>>().join(" "));
     }
     out.push(String::new());
@@ -373,6 +433,28 @@ mod tests {
             }
         }
         eprintln!("BVH round trip: max position error {worst:e}");
+    }
+
+    #[test]
+    fn y_up_turns_the_motion_by_minus_90_degrees_about_x() {
+        let mut worst = 0.0f64;
+        for cfg in configs() {
+            let poses = solve_sequence(&cfg, &helix_targets(200, DVec3::new(0.0, 0.0, 0.5)));
+            let bvh = parse(&write_up(&cfg, &poses, 24.0, Up::Y)).unwrap();
+            let off = cfg.rest_offsets();
+            // Independently of Up::point: the turned offset is Rx(−90°)·offset.
+            let r = DQuat::from_rotation_x(-std::f64::consts::FRAC_PI_2);
+            assert!(bvh.joints[1].offset.distance(r * off[0]) < 1e-11, "{:?}", bvh.joints[1].offset);
+            for (i, pose) in poses.iter().enumerate() {
+                let want = [pose.shoulder, pose.elbow, pose.wrist, pose.tip].map(|p| r * p);
+                let err = bvh.fk(i).iter().zip(want).map(|(a, b)| a.distance(b)).fold(0.0, f64::max);
+                worst = worst.max(err);
+                assert!(err < 1e-9, "frame {i}: {err}");
+            }
+        }
+        assert_eq!(Up::parse("y"), Some(Up::Y));
+        assert_eq!(Up::parse("x"), None);
+        eprintln!("BVH y-up round trip: max position error {worst:e}");
     }
 
     #[test]

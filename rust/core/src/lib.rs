@@ -13,6 +13,7 @@
 //! - eqs. (7)–(10) the velocity interpolation step: [`sampler`] (`Method::Taylor`);
 //! - the exact-timing method and the "linear" sequence: [`sampler`];
 //! - whole-curve tracing for display: [`trace`]; surface meshes: [`mesh`];
+//! - the exports: BVH [`bvh`], binary glTF [`gltf`] (arm, curve, samples and surfaces);
 //! - the arm (section 2.4): analytic two-bone IK [`ik`], BVH export [`bvh`];
 //! - scene files: [`scene`]; the pipeline, one scene in, everything computed for it out:
 //!   [`solve`] (`Scene::solve` → [`Solution`]).
@@ -26,6 +27,7 @@ pub mod bvh;
 pub mod curve;
 pub mod error;
 pub mod expr;
+pub mod gltf;
 pub mod ik;
 pub mod mesh;
 pub mod sampler;
