@@ -150,26 +150,12 @@ impl Doc {
         (self.accessor_normalized(view, data.len() / 3, ComponentType::I16, Type::Vec3, bounds, true), c, h)
     }
 
-    /// Unit normals quantised to normalised `i8` (KHR_mesh_quantization), padded to 4 bytes:
-    /// of the integer vectors next to 127·n (each component rounded down or up) the one whose
-    /// length is nearest 127 is kept, so the stored normal is a unit vector to about 1e-3 and
-    /// within about 0.5° of n.
+    /// Unit normals quantised to normalised `i8` (KHR_mesh_quantization), each component
+    /// rounded to the nearest of 127ths (so within 0.4° of n), padded to 4 bytes.
     pub fn normals_i8(&mut self, data: &[f32]) -> Index<Accessor> {
         let mut bytes = Vec::with_capacity(data.len() / 3 * 4);
         for n in data.chunks_exact(3) {
-            let s = [n[0] * 127.0, n[1] * 127.0, n[2] * 127.0];
-            let mut best = ([0i8; 3], f32::INFINITY);
-            for corner in 0..8 {
-                let q: [f32; 3] = std::array::from_fn(|i| {
-                    if corner >> i & 1 == 0 { s[i].floor() } else { s[i].ceil() }.clamp(-127.0, 127.0)
-                });
-                let err = ((q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt() - 127.0).abs()
-                    + (0..3).map(|i| (q[i] - s[i]).abs()).sum::<f32>() * 0.01;
-                if err < best.1 {
-                    best = (q.map(|x| x as i8), err);
-                }
-            }
-            bytes.extend(best.0.map(|x| x as u8));
+            bytes.extend(n.iter().map(|x| (x * 127.0).round().clamp(-127.0, 127.0) as i8 as u8));
             bytes.push(0);
         }
         let view = self.view(&bytes, Some(Target::ArrayBuffer), Some(4));

@@ -59,6 +59,8 @@
 //! extensions.
 
 mod doc;
+#[cfg(test)]
+mod tests;
 
 use crate::bvh::Up;
 use crate::ik::ArmConfig;
