@@ -9,7 +9,7 @@ export function createClient({ onBusy = () => {} } = {}) {
   let newest = 0; // id of the newest compute request
   let inFlight = null; // {id, resolve}
   let queued = null; // {sceneJson, have, resolve}, not yet posted
-  const calls = new Map(); // id → {resolve, reject} for bvh/csv
+  const calls = new Map(); // id → {resolve, reject} for bvh/csv/gltf
 
   const busy = () => onBusy(Boolean(inFlight || queued));
 
@@ -25,7 +25,7 @@ export function createClient({ onBusy = () => {} } = {}) {
     if (call) {
       calls.delete(data.id);
       if (data.error !== undefined) call.reject(new Error(data.error));
-      else call.resolve(data.text ?? data.layout);
+      else call.resolve(data.text ?? data.bytes ?? data.layout);
       return;
     }
     if (!inFlight || inFlight.id !== data.id) return;
@@ -69,7 +69,7 @@ export function createClient({ onBusy = () => {} } = {}) {
     });
   }
 
-  /** Ask the worker for a text export ('bvh' or 'csv') of a scene. */
+  /** Ask the worker for an export of a scene: text ('bvh', 'csv') or a Uint8Array ('gltf'). */
   function exportText(type, sceneJson, extra = {}) {
     const id = nextId++;
     return new Promise((resolve, reject) => {

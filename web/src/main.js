@@ -331,10 +331,21 @@ async function main() {
   $('btn-bvh').addEventListener('click', async () => {
     if (!current) return;
     try {
-      const text = await client.exportText('bvh', currentText, { sequence: 'velocity' });
-      download('velocurve-velocity.bvh', text, 'text/plain');
+      const sequence = $('sel-bvh-seq').value;
+      const up = $('chk-bvh-yup').checked ? 'y' : 'z';
+      const text = await client.exportText('bvh', currentText, { sequence, up });
+      download(`velocurve-${sequence}${up === 'y' ? '-yup' : ''}.bvh`, text, 'text/plain');
     } catch (e) {
       notice(`BVH export failed: ${e.message}`);
+    }
+  });
+  $('btn-gltf').addEventListener('click', async () => {
+    if (!current) return;
+    try {
+      const bytes = await client.exportText('gltf', currentText, { surfaces: true });
+      download('velocurve.glb', bytes, 'model/gltf-binary');
+    } catch (e) {
+      notice(`glTF export failed: ${e.message}`);
     }
   });
   $('btn-share').addEventListener('click', async () => {

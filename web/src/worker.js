@@ -1,7 +1,9 @@
 // The module Web Worker that owns the wasm core: the ONLY module importing the wasm package.
 // Messages in:  {id, type: 'compute', sceneJson, have: {meshKey, traceKey}}
-//               {id, type: 'bvh' | 'csv', sceneJson, sequence?}   {id, type: 'layout'}
+//               {id, type: 'bvh' | 'csv', sceneJson, sequence?, up?}   {id, type: 'layout'}
+//               {id, type: 'gltf', sceneJson, surfaces?}
 // Messages out: {id, bundle} (typed arrays transferred) | {id, text} | {id, layout}
+//               | {id, bytes} (a Uint8Array, its buffer transferred: the .glb)
 //               | {id, error, field}
 // A compute is ONE core call, `solve`, then getters: the bundle carries everything the page
 // draws, so playback needs no wasm call. Meshes and components are sent only when their key
@@ -173,7 +175,11 @@ self.onmessage = async ({ data: msg }) => {
       self.postMessage({ id: msg.id, layout: LAYOUT });
     } else if (msg.type === 'bvh') {
       const seq = msg.sequence === 'linear' ? Sequence.Linear : Sequence.Velocity;
-      self.postMessage({ id: msg.id, text: bundleOf(core, msg.sceneJson).bvh(seq) });
+      const up = msg.up === 'y' ? 'y' : 'z';
+      self.postMessage({ id: msg.id, text: bundleOf(core, msg.sceneJson).bvhWith(seq, { up }) });
+    } else if (msg.type === 'gltf') {
+      const bytes = bundleOf(core, msg.sceneJson).gltf({ surfaces: msg.surfaces !== false });
+      self.postMessage({ id: msg.id, bytes }, [bytes.buffer]);
     } else if (msg.type === 'csv') {
       self.postMessage({ id: msg.id, text: bundleOf(core, msg.sceneJson).csv() });
     } else {

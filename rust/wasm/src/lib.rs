@@ -24,6 +24,8 @@ mod convert;
 use convert::{js_error, to_js};
 use js_sys::{Float32Array, Float64Array, Uint32Array, Uint8Array};
 use std::rc::Rc;
+use velocurve_core::bvh::Up;
+use velocurve_core::gltf::GltfOptions;
 use velocurve_core::sampler::Sample;
 use velocurve_core::sampler::{taylor_terms, Method as CoreMethod};
 use velocurve_core::solve::Which;
@@ -378,6 +380,30 @@ impl Bundle {
     /// The arm's motion along `seq` as a BVH file (the text of `velocurve bvh`).
     pub fn bvh(&self, seq: Sequence) -> String {
         self.sol.bvh(seq.into())
+    }
+
+    /// The arm's motion along `seq` as BVH with options `{up: 'z' | 'y'}` (default `'z'`, the
+    /// scene's axes; `'y'`: (x, y, z) ↦ (x, z, −y), the text of `velocurve bvh --up y`).
+    #[wasm_bindgen(js_name = bvhWith)]
+    pub fn bvh_with(&self, seq: Sequence, options: JsValue) -> Result<String, JsError> {
+        let up = match js_sys::Reflect::get(&options, &"up".into()).ok().and_then(|v| v.as_string()) {
+            None => Up::Z,
+            Some(s) => {
+                Up::parse(&s).ok_or_else(|| JsError::new(&format!("up: expected 'z' or 'y', got '{s}'")))?
+            }
+        };
+        Ok(self.sol.bvh_up(seq.into(), up))
+    }
+
+    /// The scene as binary glTF 2.0 (the bytes of `velocurve gltf`), options `{surfaces: bool}`
+    /// (default true: both surfaces meshed at the scene's resolution, which is most of the time
+    /// and size).
+    pub fn gltf(&self, options: JsValue) -> Result<Uint8Array, JsError> {
+        let surfaces = js_sys::Reflect::get(&options, &"surfaces".into()).ok().and_then(|v| v.as_bool());
+        let options = GltfOptions { surfaces: surfaces.unwrap_or(true) };
+        let bytes =
+            self.sol.gltf(&mut Mesher::default(), &options).map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(Uint8Array::from(&bytes[..]))
     }
 
     /// Both sequences as CSV (the text of `velocurve sample --format csv`).
