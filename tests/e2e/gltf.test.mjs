@@ -42,7 +42,9 @@ test('glTF-Validator: 0 errors and 0 warnings on the CLI export of every preset'
     execFileSync(cli, ['gltf', path.join(PRESET_DIR, `${name}.json`), '-o', out]);
     const bytes = fs.readFileSync(out);
     const r = await validate(bytes);
-    console.log(`${name}.glb: ${bytes.length} bytes, ${r.numErrors} errors, ${r.numWarnings} warnings, ${r.numInfos} infos`);
+    console.log(
+      `${name}.glb: ${bytes.length} bytes, ${r.numErrors} errors, ${r.numWarnings} warnings, ${r.numInfos} infos`,
+    );
     assert.equal(r.numErrors + r.numWarnings, 0, `${name}: ${r.bad.join('; ')}`);
   }
   fs.rmSync(dir, { recursive: true });
@@ -92,7 +94,11 @@ for (const preset of ['arm-24fps', 'viviani', 'sphere-plane']) {
         // The chain below the group, by the names in the file (three.js makes the second arm's
         // names unique: hand_1, …).
         const chain = [];
-        for (let o = group.children[0]; o; o = o.children.find((c) => nameOf(c) !== null && !nameOf(c).endsWith('_bone')))
+        for (
+          let o = group.children[0];
+          o;
+          o = o.children.find((c) => nameOf(c) !== null && !nameOf(c).endsWith('_bone'))
+        )
           chain.push(o);
         const hand = chain[chain.length - 1];
         const mixer = new THREE.AnimationMixer(gltf.scene);
@@ -141,7 +147,9 @@ for (const preset of ['arm-24fps', 'viviani', 'sphere-plane']) {
       }
       assert.ok(worst < 1e-5, `${seq}: hand off the samples by ${worst}`);
     }
-    console.log(`${preset}: page export ${bytes.length} bytes, max |hand − sample| ${worst.toExponential(2)}`);
+    console.log(
+      `${preset}: page export ${bytes.length} bytes, max |hand − sample| ${worst.toExponential(2)}`,
+    );
     assert.deepEqual(errors, []);
     await check.close();
     await page.close();
