@@ -20,22 +20,26 @@
 //! | `mesh_64`, `mesh_128` | one surface (g) meshed at 64³ / 128³ cells ([`Mesher`]) |
 //! | `ik` | the arm solved for both sequences ([`solve_sequence`]) |
 //! | `full_64`, `full_96` | a full recompute after a parameter change, as the page's worker does it: parse and validate the scene, sample both sequences, the method-error readout, the arm for both, both surfaces meshed, the curve traced (`trace_scene`) |
+//! | `gltf` | the page's "Export glTF" of the paper's arm preset (`arm-24fps.json`, solved once beforehand): both surfaces meshed at its resolution (48), then the file written ([`Solution::gltf`]) |
 
 use crate::curve::Curve;
 use crate::expr::{Expr, Jet2};
+use crate::gltf::GltfOptions;
 use crate::ik::{solve_sequence, ArmConfig, Target};
 use crate::mesh::Mesher;
 use crate::sampler::{
     linear_targets, march_to, taylor, velocity_targets, FrameTarget, MarchState, Marcher, Sample,
 };
 use crate::scene::Scene;
-use crate::solve::Which;
+use crate::solve::{Solution, Which};
 use crate::Error;
 use glam::DVec3;
 use serde_json::json;
 
 /// The torus preset, the benchmark's scene.
 const TORUS: &str = include_str!("../../../tests/fixtures/presets/torus-plane.json");
+/// The paper's arm preset, the scene of the `gltf` kernel.
+const ARM: &str = include_str!("../../../tests/fixtures/presets/arm-24fps.json");
 
 /// The benchmark scene: the torus preset (`tests/fixtures/presets/torus-plane.json`: R = 1,
 /// tube radius r, cut by a tilted plane) at `fps` for `duration` s, meshes at 64³, the arm
@@ -102,6 +106,8 @@ pub struct Bench {
     lin_targets: Vec<FrameTarget>,
     arm: ArmConfig,
     ik_targets: [Vec<Target>; 2],
+    /// The arm preset solved, for the `gltf` kernel.
+    export: Solution,
 }
 
 /// A finite checksum of a point (NaN would make every later sum NaN; keep it visible instead).
@@ -158,6 +164,7 @@ impl Bench {
             lin_targets,
             arm: solution.arm.config.clone(),
             ik_targets,
+            export: Scene::from_json_str(ARM)?.solve()?,
         })
     }
 
@@ -179,6 +186,7 @@ impl Bench {
             k("ik", "frame", 2 * frames, frames as u32),
             k("full_64", "recompute", 1, f0),
             k("full_96", "recompute", 1, f1),
+            k("gltf", "export", 1, self.export.scene.resolution),
         ]
     }
 
@@ -225,6 +233,7 @@ impl Bench {
             "ik" => Ok(self.ik()),
             "full_64" => self.full(self.sizes.full[0]),
             "full_96" => self.full(self.sizes.full[1]),
+            "gltf" => self.gltf(),
             _ => Err(Error::new(format!("unknown kernel '{name}'"))),
         }
     }
@@ -299,6 +308,12 @@ impl Bench {
     pub fn mesh_counts(&mut self) -> Result<(usize, usize), Error> {
         let m = self.mesher.mesh(&self.curve.g, self.scene.bounds, self.sizes.mesh[0])?;
         Ok((m.positions.len() / 3, m.indices.len() / 3))
+    }
+
+    /// The arm preset's glTF file with surfaces, as `Bundle.gltf` makes it (meshes included).
+    fn gltf(&mut self) -> Result<f64, Error> {
+        let bytes = self.export.gltf(&mut self.mesher, &GltfOptions::default())?;
+        Ok(bytes.len() as f64 + bytes.iter().step_by(97).map(|&b| b as f64).sum::<f64>())
     }
 
     /// A full recompute after a parameter change, as the page's worker does it: `solve`
