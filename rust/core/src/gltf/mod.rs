@@ -23,7 +23,8 @@
 //!                                   tₙ = n/fps, the pose of sample n
 //! ```
 //! r is the arm's rest direction (`rest_dir`), so the node translations are the BVH offsets
-//! ([`ArmConfig::rest_offsets`]) and the node rotations are [`ArmPose::rotations`], the local
+//! ([`crate::ik::ArmConfig::rest_offsets`]) and the node rotations are
+//! [`crate::ik::ArmPose::rotations`], the local
 //! rotations relative to the rest pose in the BVH hierarchy: node world transforms compose to
 //! [`crate::ik::fk`], hence at every tₙ the world position of `hand` is the arm's tip, which is
 //! the sample pₙ wherever the arm reaches it (`reached`). The shoulder never moves (the base is
@@ -46,45 +47,54 @@
 //! a scene point p is at (p.x, p.z, −p.y). Blender's importer turns y-up back to z-up, so in
 //! Blender the coordinates are the scene's own again.
 //!
+//! # Size: quantised surfaces
+//! The surfaces are most of the file. With `f32` positions and normals the paper's arm preset
+//! (`arm-24fps.json`, meshes at its resolution 48: 7216 vertices, 14208 triangles) took 273 KB;
+//! with positions as normalised `i16` and normals as normalised `i8` (the `KHR_mesh_quantization`
+//! extension, listed in `extensionsRequired`; read by three.js, Blender ≥ 3.x, Babylon.js,
+//! `<model-viewer>`) it takes 187 KB. The quantisation step is h/32767 (h the mesh's largest
+//! half extent; 1.5e-5 m there), normals are within 0.39°. Everything else stays `f32`.
+//! Without surfaces (`surfaces: false`) the file uses no extension.
+//!
 //! # Document model
-//! The `gltf-json` crate (the JSON schema types of the `gltf` crate, serde-serialised), with its
-//! `names` and `extras` features; the GLB container (a 12-byte header and two chunks) is written
-//! here ([`doc`]). Its cost in the page's wasm was measured (README, "Using the exports"). The
-//! file is checked by the Khronos glTF-Validator (0 errors, 0 warnings on every preset:
-//! `tests/e2e/gltf.test.mjs`) and read back by the `gltf` crate in the tests.
+//! The JSON is written as text, object by object ([`doc::Obj`]), and so is the GLB container (a
+//! 12-byte header and two chunks, [`doc`]). Measured in the page's wasm (gzip -9 of the release
+//! build, 142,684 bytes before the export): with the `gltf-json` crate (the `gltf` crate's typed
+//! schema, serde-serialised) it grew to 174,605 bytes (+31.9 KB, +22%), far over the README's
+//! 150 KiB budget, for a document of a few dozen objects; building `serde_json::Value`s with
+//! `json!` gave 160,068 (every key an allocation and a map insertion, inlined); written as text,
+//! 155,961 (+13.3 KB). What a typed model would guarantee is checked instead: the Khronos
+//! glTF-Validator reports 0 errors and 0 warnings on every preset (`tests/e2e/gltf.test.mjs`),
+//! and the `gltf` crate reads the file back in the tests (`tests.rs`).
 //!
 //! Colours are the page's (`web/src/objects.js`), converted from sRGB to glTF's linear base
-//! colour factors. Accessors are `f32` (indices `u16` when the mesh has fewer than 65535
-//! vertices); nothing is quantised or compressed, so every reader opens the file without
-//! extensions.
+//! colour factors. Indices are `u16` when the mesh has fewer than 65535 vertices.
 
 mod doc;
 #[cfg(test)]
 mod tests;
 
 use crate::bvh::Up;
-use crate::ik::ArmConfig;
 use crate::mesh::{Mesh, Mesher};
 use crate::solve::{Sequence, Solution, Which};
 use crate::Error;
-use doc::Doc;
+use doc::{array, push, Doc, Obj, ARRAY_BUFFER};
 use glam::{DQuat, DVec3};
-use gltf_json as json;
-use json::accessor::Type;
-use json::animation::{Channel, Interpolation, Property, Sampler, Target as AnimTarget};
-use json::buffer::Target;
-use json::material::{AlphaMode, PbrBaseColorFactor, PbrMetallicRoughness, StrengthFactor};
-use json::mesh::{Mode, Primitive, Semantic};
-use json::validation::Checked::Valid;
-use json::Index;
-use serde_json::json;
-use std::collections::BTreeMap;
 
 /// The extension that allows the surfaces' `i16` positions and `i8` normals.
 const QUANTIZATION: &str = "KHR_mesh_quantization";
 
+/// glTF primitive modes.
+const POINTS: u32 = 0;
+const LINE_STRIP: u32 = 3;
+const TRIANGLES: u32 = 4;
+
 /// Names of the arm's nodes, root first: the joints of the BVH hierarchy, then the hand tip.
 pub const JOINT_NAMES: [&str; 4] = ["shoulder", "elbow", "wrist", "hand"];
+
+/// Colours of the page (`web/src/objects.js`), sRGB.
+const VELOCITY: u32 = 0xffb74d;
+const LINEAR: u32 = 0x4fc3f7;
 
 /// What goes into the file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -115,101 +125,88 @@ impl Solution {
 pub fn write(sol: &Solution, surfaces: Option<&[Mesh; 2]>) -> Result<Vec<u8>, Error> {
     let up = Up::Y;
     let mut d = Doc::default();
-    d.root.asset.generator = Some(format!("velocurve {}", env!("CARGO_PKG_VERSION")));
-    let mut top = Vec::new();
+    let mut top: Vec<String> = Vec::new();
 
     let curve_mat = material(&mut d, "curve", 0xffffff, 1.0);
-    let prims: Vec<Primitive> = sol
-        .components
-        .iter()
-        .filter(|c| c.points.len() >= 2)
-        .map(|c| {
-            let mut pts: Vec<DVec3> = c.points.clone();
-            if c.closed {
-                pts.push(c.points[0]);
-            }
-            let pos = d.floats(
-                &flat(pts.iter().map(|&p| up.point(p))),
-                Type::Vec3,
-                Some(Target::ArrayBuffer),
-                true,
-            );
-            primitive(pos, None, None, curve_mat, Mode::LineStrip)
-        })
-        .collect();
+    let mut prims = Vec::new();
+    for c in sol.components.iter().filter(|c| c.points.len() >= 2) {
+        let first = c.closed.then_some(c.points[0]);
+        let pos = d.floats(
+            &flat(c.points.iter().copied().chain(first).map(|p| up.point(p))),
+            3,
+            Some(ARRAY_BUFFER),
+            true,
+        );
+        prims.push(primitive(pos, None, None, curve_mat, LINE_STRIP));
+    }
     if !prims.is_empty() {
-        top.push(mesh_node(&mut d, "curve", prims));
+        top.push(mesh_node(&mut d, "curve", &prims, Obj::new()).to_string());
     }
 
-    for (seq, color) in [(Sequence::Velocity, 0xffb74d), (Sequence::Linear, 0x4fc3f7)] {
+    for (seq, color) in [(Sequence::Velocity, VELOCITY), (Sequence::Linear, LINEAR)] {
         let name = format!("samples_{}", seq.name());
-        let mat = material(&mut d, &name, color, 1.0);
         let pts = flat(sol.samples(seq).iter().map(|s| up.point(s.p)));
         if !pts.is_empty() {
-            let pos = d.floats(&pts, Type::Vec3, Some(Target::ArrayBuffer), true);
-            top.push(mesh_node(&mut d, &name, vec![primitive(pos, None, None, mat, Mode::Points)]));
+            let mat = material(&mut d, &name, color, 1.0);
+            let pos = d.floats(&pts, 3, Some(ARRAY_BUFFER), true);
+            top.push(
+                mesh_node(&mut d, &name, &[primitive(pos, None, None, mat, POINTS)], Obj::new()).to_string(),
+            );
         }
     }
 
     let mut quantized = false;
-    if let Some(meshes) = surfaces {
-        for (m, name, color) in [(&meshes[0], "surface_g", 0x5c6bc0), (&meshes[1], "surface_q", 0x26a69a)] {
-            if m.indices.is_empty() {
-                continue;
-            }
-            let mat = material(&mut d, name, color, 0.35);
-            let (pos, c, h) = d.positions_i16(&map_f32(&m.positions, false));
-            let nrm = d.normals_i8(&map_f32(&m.normals, true));
-            let idx = d.indices(&m.indices, m.positions.len() / 3);
-            let node =
-                mesh_node(&mut d, name, vec![primitive(pos, Some(nrm), Some(idx), mat, Mode::Triangles)]);
-            let n = &mut d.root.nodes[node.value()];
-            (n.translation, n.scale) = (Some(c), Some([h; 3]));
-            top.push(node);
-            quantized = true;
+    for (m, name, color) in
+        surfaces.iter().flat_map(|[g, q]| [(g, "surface_g", 0x5c6bc0), (q, "surface_q", 0x26a69a)])
+    {
+        if m.indices.is_empty() {
+            continue;
         }
+        let mat = material(&mut d, name, color, 0.35);
+        let (pos, c, h) = d.positions_i16(&map_f32(&m.positions, false));
+        let nrm = d.normals_i8(&map_f32(&m.normals, true));
+        let idx = d.indices(&m.indices, m.positions.len() / 3);
+        let prim = primitive(pos, Some(nrm), Some(idx), mat, TRIANGLES);
+        // The node dequantises the positions (see `Doc::positions_i16`).
+        let transform = Obj::new().floats("translation", &c).floats("scale", &[h, h, h]);
+        top.push(mesh_node(&mut d, name, &[prim], transform).to_string());
+        quantized = true;
     }
 
-    let times: Vec<f32> =
-        (0..sol.samples(Sequence::Velocity).len()).map(|n| (n as f64 / sol.scene.fps) as f32).collect();
-    let input = (!times.is_empty()).then(|| d.floats(&times, Type::Scalar, None, true));
+    let frames = sol.samples(Sequence::Velocity).len();
+    let times: Vec<f32> = (0..frames).map(|n| (n as f64 / sol.scene.fps) as f32).collect();
+    let input = (!times.is_empty()).then(|| d.floats(&times, 1, None, true));
     let bone = bone_geometry(&mut d);
-    for (seq, color) in [(Sequence::Velocity, 0xffb74d), (Sequence::Linear, 0x4fc3f7)] {
+    for (seq, color) in [(Sequence::Velocity, VELOCITY), (Sequence::Linear, LINEAR)] {
         let name = format!("arm_{}", seq.name());
         let mat = material(&mut d, &name, color, 1.0);
-        let mesh = d.root.push(json::Mesh {
-            extensions: None,
-            extras: None,
-            name: Some(format!("{name}_bone")),
-            primitives: vec![primitive(bone[0], Some(bone[1]), None, mat, Mode::Triangles)],
-            weights: None,
-        });
-        top.push(arm(&mut d, sol, seq, input, mesh));
+        let prim = primitive(bone[0], Some(bone[1]), None, mat, TRIANGLES);
+        let mesh = push(
+            &mut d.meshes,
+            Obj::new().str("name", &format!("{name}_bone")).raw("primitives", &array(&[prim])).done(),
+        );
+        top.push(arm(&mut d, sol, seq, input, mesh).to_string());
     }
 
-    let extras = json!({"velocurve": {
-        "format": 1,
-        "axes": "y-up: glTF (x, y, z) = scene (x, z, -y); scene units as metres",
-        "fps": sol.scene.fps,
-        "frames": times.len(),
-        "method": sol.sampling.method.name(),
-        "scene": sol.scene.to_json(),
-        "arm": sol.arm.config.to_json(),
-    }});
-    let extras = serde_json::value::to_raw_value(&extras)
-        .map_err(|e| Error::new(format!("glTF: cannot write the extras: {e}")))?;
-    let scene = d.root.push(json::Scene {
-        extensions: None,
-        extras: Some(extras),
-        name: Some("velocurve".into()),
-        nodes: top,
-    });
-    d.root.scene = Some(scene);
+    // The scene file (normalised) and what is needed to relate the file to it.
+    let info = Obj::new()
+        .num("format", 1)
+        .str("axes", "y-up: glTF (x, y, z) = scene (x, z, -y); scene units as metres")
+        .num("fps", sol.scene.fps)
+        .num("frames", frames)
+        .str("method", sol.sampling.method.name())
+        .raw("scene", &sol.scene.to_json().to_string())
+        .raw("arm", &sol.arm.config.to_json().to_string());
+    let extras = Obj::new().raw("velocurve", &info.done()).done();
+    let scene = Obj::new().str("name", "velocurve").raw("nodes", &array(&top)).raw("extras", &extras);
+    let asset =
+        Obj::new().str("version", "2.0").str("generator", concat!("velocurve ", env!("CARGO_PKG_VERSION")));
+    let mut root = Obj::new().raw("asset", &asset.done());
     if quantized {
-        d.root.extensions_used.push(QUANTIZATION.into());
-        d.root.extensions_required.push(QUANTIZATION.into());
+        let ext = format!("[\"{QUANTIZATION}\"]");
+        root = root.raw("extensionsUsed", &ext).raw("extensionsRequired", &ext);
     }
-    d.glb()
+    d.glb(root.num("scene", 0).raw("scenes", &array(&[scene.done()])))
 }
 
 /// x y z triples of `points`, as `f32`.
@@ -234,36 +231,27 @@ fn map_f32(v: &[f32], unit: bool) -> Vec<f32> {
 }
 
 fn primitive(
-    pos: Index<json::Accessor>,
-    normals: Option<Index<json::Accessor>>,
-    indices: Option<Index<json::Accessor>>,
-    material: Index<json::Material>,
-    mode: Mode,
-) -> Primitive {
-    let mut attributes = BTreeMap::from([(Valid(Semantic::Positions), pos)]);
+    pos: usize,
+    normals: Option<usize>,
+    indices: Option<usize>,
+    material: usize,
+    mode: u32,
+) -> String {
+    let mut attributes = Obj::new().num("POSITION", pos);
     if let Some(n) = normals {
-        attributes.insert(Valid(Semantic::Normals), n);
+        attributes = attributes.num("NORMAL", n);
     }
-    Primitive {
-        attributes,
-        extensions: None,
-        extras: None,
-        indices,
-        material: Some(material),
-        mode: Valid(mode),
-        targets: None,
+    let mut p = Obj::new().raw("attributes", &attributes.done()).num("material", material).num("mode", mode);
+    if let Some(i) = indices {
+        p = p.num("indices", i);
     }
+    p.done()
 }
 
-fn mesh_node(d: &mut Doc, name: &str, primitives: Vec<Primitive>) -> Index<json::Node> {
-    let mesh = d.root.push(json::Mesh {
-        extensions: None,
-        extras: None,
-        name: Some(name.into()),
-        primitives,
-        weights: None,
-    });
-    d.root.push(json::Node { mesh: Some(mesh), name: Some(name.into()), ..Default::default() })
+/// A mesh of `primitives` and the node carrying it (with the members in `node`); the node's index.
+fn mesh_node(d: &mut Doc, name: &str, primitives: &[String], node: Obj) -> usize {
+    let mesh = push(&mut d.meshes, Obj::new().str("name", name).raw("primitives", &array(primitives)).done());
+    push(&mut d.nodes, node.str("name", name).num("mesh", mesh).done())
 }
 
 /// A glTF base colour factor (linear) from an sRGB hex colour.
@@ -273,32 +261,29 @@ fn linear_rgb(hex: u32) -> [f32; 3] {
         if c <= 0.04045 {
             c / 12.92
         } else {
-            ((c + 0.055) / 1.055).powf(2.4)
+            ((c as f64 + 0.055) / 1.055).powf(2.4) as f32
         }
     })
 }
 
-fn material(d: &mut Doc, name: &str, hex: u32, alpha: f32) -> Index<json::Material> {
+/// An opaque material, or a double-sided blended one when `alpha` < 1.
+fn material(d: &mut Doc, name: &str, hex: u32, alpha: f32) -> usize {
     let [r, g, b] = linear_rgb(hex);
-    let blend = alpha < 1.0;
-    d.root.push(json::Material {
-        name: Some(name.into()),
-        alpha_mode: Valid(if blend { AlphaMode::Blend } else { AlphaMode::Opaque }),
-        double_sided: blend,
-        pbr_metallic_roughness: PbrMetallicRoughness {
-            base_color_factor: PbrBaseColorFactor([r, g, b, alpha]),
-            metallic_factor: StrengthFactor(0.0),
-            roughness_factor: StrengthFactor(0.8),
-            ..Default::default()
-        },
-        ..Default::default()
-    })
+    let pbr = Obj::new()
+        .floats("baseColorFactor", &[r, g, b, alpha])
+        .num("metallicFactor", 0)
+        .num("roughnessFactor", 0.8);
+    let mut m = Obj::new().str("name", name).raw("pbrMetallicRoughness", &pbr.done());
+    if alpha < 1.0 {
+        m = m.str("alphaMode", "BLEND").raw("doubleSided", "true");
+    }
+    push(&mut d.materials, m.done())
 }
 
 /// An octahedral bone from (0, 0, 0) to (0, 1, 0), widest (0.08) at y = 0.1, with flat normals
 /// (24 vertices, no indices): the shape Blender draws for bones. Returns the position and
 /// normal accessors.
-fn bone_geometry(d: &mut Doc) -> [Index<json::Accessor>; 2] {
+fn bone_geometry(d: &mut Doc) -> [usize; 2] {
     let (head, tail, w) = (DVec3::ZERO, DVec3::Y, 0.08);
     let ring = [
         DVec3::new(w, 0.1, 0.0),
@@ -317,8 +302,8 @@ fn bone_geometry(d: &mut Doc) -> [Index<json::Accessor>; 2] {
         }
     }
     [
-        d.floats(&flat(pos.into_iter()), Type::Vec3, Some(Target::ArrayBuffer), true),
-        d.floats(&flat(nrm.into_iter()), Type::Vec3, Some(Target::ArrayBuffer), false),
+        d.floats(&flat(pos.into_iter()), 3, Some(ARRAY_BUFFER), true),
+        d.floats(&flat(nrm.into_iter()), 3, Some(ARRAY_BUFFER), false),
     ]
 }
 
@@ -341,92 +326,60 @@ fn quat_f32(q: DQuat) -> [f32; 4] {
     [q.x, q.y, q.z, q.w]
 }
 
-/// One arm (group node `arm_<seq>`) and its animation `<seq>`.
-fn arm(
-    d: &mut Doc,
-    sol: &Solution,
-    seq: Sequence,
-    input: Option<Index<json::Accessor>>,
-    bone: Index<json::Mesh>,
-) -> Index<json::Node> {
+/// One arm (group node `arm_<seq>`) with the bone mesh `bone`, and its animation `<seq>` on the
+/// keyframe times `input`; the group's index.
+fn arm(d: &mut Doc, sol: &Solution, seq: Sequence, input: Option<usize>, bone: usize) -> usize {
     let up = Up::Y;
-    let cfg: &ArmConfig = &sol.arm.config;
+    let cfg = &sol.arm.config;
     let poses = sol.poses(seq);
     let offsets = cfg.rest_offsets().map(|o| up.point(o));
     let tracks: Vec<Vec<DQuat>> =
         (0..3).map(|j| continuous(poses.iter().map(|p| up.rotation(p.rotations[j])))).collect();
 
-    // Build from the hand up, so that each node knows its child.
-    let mut child = d.root.push(json::Node {
-        name: Some(JOINT_NAMES[3].into()),
-        translation: Some(offsets[2].as_vec3().to_array()),
-        ..Default::default()
-    });
+    // Built from the hand up, so that each node knows its child.
+    let hand = Obj::new().str("name", JOINT_NAMES[3]).floats("translation", &offsets[2].as_vec3().to_array());
+    let mut child = push(&mut d.nodes, hand.done());
     let mut joints = [child; 3];
     for j in (0..3).rev() {
         // The bone mesh along the rest offset: +y turned onto it, scaled by the segment length.
-        let len = cfg.lengths[j];
-        let turn = DQuat::from_rotation_arc(DVec3::Y, offsets[j] / len);
-        let bone_node = d.root.push(json::Node {
-            name: Some(format!("{}_bone", JOINT_NAMES[j])),
-            mesh: Some(bone),
-            rotation: Some(json::scene::UnitQuaternion(quat_f32(turn))),
-            scale: Some([len as f32; 3]),
-            ..Default::default()
-        });
+        let len = cfg.lengths[j] as f32;
+        let turn = DQuat::from_rotation_arc(DVec3::Y, offsets[j].normalize());
+        let b = Obj::new().str("name", &format!("{}_bone", JOINT_NAMES[j])).num("mesh", bone);
+        let b = b.floats("rotation", &quat_f32(turn)).floats("scale", &[len, len, len]);
+        let bone_node = push(&mut d.nodes, b.done());
         let translation = if j == 0 { up.point(cfg.base) } else { offsets[j - 1] };
         let rotation = tracks[j].first().copied().unwrap_or(DQuat::IDENTITY);
-        child = d.root.push(json::Node {
-            name: Some(JOINT_NAMES[j].into()),
-            translation: Some(translation.as_vec3().to_array()),
-            rotation: Some(json::scene::UnitQuaternion(quat_f32(rotation))),
-            children: Some(vec![child, bone_node]),
-            ..Default::default()
-        });
+        let n =
+            Obj::new().str("name", JOINT_NAMES[j]).floats("translation", &translation.as_vec3().to_array());
+        let n = n.floats("rotation", &quat_f32(rotation)).raw("children", &format!("[{child},{bone_node}]"));
+        child = push(&mut d.nodes, n.done());
         joints[j] = child;
     }
-    let group = d.root.push(json::Node {
-        name: Some(format!("arm_{}", seq.name())),
-        children: Some(vec![joints[0]]),
-        ..Default::default()
-    });
+    let group =
+        Obj::new().str("name", &format!("arm_{}", seq.name())).raw("children", &format!("[{}]", joints[0]));
+    let group = push(&mut d.nodes, group.done());
 
     if let Some(input) = input {
-        let interpolation = if poses.len() >= 2 { Interpolation::Linear } else { Interpolation::Step };
-        let mut samplers = Vec::new();
-        let mut channels = Vec::new();
+        let interpolation = if poses.len() >= 2 { "LINEAR" } else { "STEP" };
+        let (mut samplers, mut channels) = (Vec::new(), Vec::new());
         for (j, track) in tracks.iter().enumerate() {
             let data: Vec<f32> = track.iter().flat_map(|&q| quat_f32(q)).collect();
-            let output = d.floats(&data, Type::Vec4, None, false);
-            let sampler = Index::push(
-                &mut samplers,
-                Sampler {
-                    extensions: None,
-                    extras: None,
-                    input,
-                    interpolation: Valid(interpolation),
-                    output,
-                },
+            let output = d.floats(&data, 4, None, false);
+            let target = Obj::new().num("node", joints[j]).str("path", "rotation").done();
+            channels.push(Obj::new().num("sampler", samplers.len()).raw("target", &target).done());
+            samplers.push(
+                Obj::new()
+                    .num("input", input)
+                    .str("interpolation", interpolation)
+                    .num("output", output)
+                    .done(),
             );
-            channels.push(Channel {
-                sampler,
-                target: AnimTarget {
-                    extensions: None,
-                    extras: None,
-                    node: joints[j],
-                    path: Valid(Property::Rotation),
-                },
-                extensions: None,
-                extras: None,
-            });
         }
-        d.root.push(json::Animation {
-            extensions: None,
-            extras: None,
-            channels,
-            name: Some(seq.name().into()),
-            samplers,
-        });
+        let anim = Obj::new()
+            .str("name", seq.name())
+            .raw("channels", &array(&channels))
+            .raw("samplers", &array(&samplers));
+        push(&mut d.animations, anim.done());
     }
     group
 }
