@@ -57,8 +57,8 @@
 //! Without surfaces (`surfaces: false`) the file uses no extension.
 //!
 //! # Document model
-//! The JSON is written as text, object by object ([`doc::Obj`]), and so is the GLB container (a
-//! 12-byte header and two chunks, [`doc`]). Measured in the page's wasm (gzip -9 of the release
+//! The JSON is written as text, object by object (`doc::Obj`), and so is the GLB container (a
+//! 12-byte header and two chunks, `doc.rs`). Measured in the page's wasm (gzip -9 of the release
 //! build, 142,684 bytes before the export): with the `gltf-json` crate (the `gltf` crate's typed
 //! schema, serde-serialised) it grew to 174,605 bytes (+31.9 KB, +22%), far over the README's
 //! 150 KiB budget, for a document of a few dozen objects; building `serde_json::Value`s with
