@@ -34,6 +34,11 @@ pub struct Frame {
     pub c: DVec3,
     /// Singularity measure σ = |∇g × ∇q| / (|∇g| |∇q|) in [0, 1]; 0 at singular points.
     pub sigma: f64,
+    /// dσ/ds along eq. (3)'s k: with a = ∇g, b = ∇q, t = a × b and their derivatives
+    /// a' = G2 k, b' = Q2 k, t' = a' × b + a × b',
+    /// σ' = σ (t·t'/|t|² − a·a'/|a|² − b·b'/|b|²). Zero where σ = 0. The exact march limits its
+    /// substeps by σ/|σ'| where σ falls (see `sampler/march.rs`).
+    pub dsigma: f64,
 }
 
 /// Solve the 3×3 system with rows `r` and right-hand side `b` by Gaussian elimination with
@@ -177,8 +182,9 @@ impl Curve {
 
     /// The point of the curve on the plane n·(p − a) = σ nearest the guess `p0`, by Newton on
     /// F = [g, q, n·(p − a) − σ] with Jacobian rows ∇g, ∇q, n. Well conditioned wherever n is
-    /// transverse to the curve. Returns the point and the unit tangent ∇g×∇q/|…| there.
-    pub fn solve_on_plane(&self, p0: DVec3, a: DVec3, n: DVec3, sigma: f64) -> Option<(DVec3, DVec3)> {
+    /// transverse to the curve. Returns the point, the unit tangent ∇g×∇q/|…| there and the
+    /// singularity measure σ there (from the same gradients).
+    pub fn solve_on_plane(&self, p0: DVec3, a: DVec3, n: DVec3, sigma: f64) -> Option<(DVec3, DVec3, f64)> {
         let mut p = p0;
         let mut prev = f64::INFINITY;
         for _ in 0..MAX_NEWTON {
@@ -200,7 +206,7 @@ impl Curve {
                 if !(l > 0.0) || !p.is_finite() {
                     return None;
                 }
-                return Some((p, t / l));
+                return Some((p, t / l, l / (gg.length() * gq.length())));
             }
         }
         None
@@ -250,8 +256,17 @@ pub fn frame_from_jets(p: DVec3, gj: &Jet, qj: &Jet) -> Frame {
     let tl = t.length();
     let d = a.length() * b.length();
     let sigma = if d > 0.0 { tl / d } else { 0.0 };
-    let mut f =
-        Frame { p, g: gj.value, q: qj.value, grad_g: a, grad_q: b, k: DVec3::ZERO, c: DVec3::ZERO, sigma };
+    let mut f = Frame {
+        p,
+        g: gj.value,
+        q: qj.value,
+        grad_g: a,
+        grad_q: b,
+        k: DVec3::ZERO,
+        c: DVec3::ZERO,
+        sigma,
+        dsigma: 0.0,
+    };
     if !(sigma > SINGULAR_SIGMA) || !sigma.is_finite() {
         return f;
     }
@@ -260,8 +275,14 @@ pub fn frame_from_jets(p: DVec3, gj: &Jet, qj: &Jet) -> Frame {
     let kqk = k.dot(qj.hess * k);
     // eq. (5): W cᵀ = [−k G2 kᵀ, −k Q2 kᵀ, 0]ᵀ, W = rows (G1, Q1, k).
     let c = solve3([a, b, k], [-kgk, -kqk, 0.0]).unwrap_or(DVec3::ZERO);
+    // dσ/ds along k (see [`Frame::dsigma`]).
+    let (da, db) = (gj.hess * k, qj.hess * k);
+    let dt = da.cross(b) + a.cross(db);
+    let ds =
+        sigma * (t.dot(dt) / (tl * tl) - a.dot(da) / a.length_squared() - b.dot(db) / b.length_squared());
     f.k = k;
     f.c = c;
+    f.dsigma = if ds.is_finite() { ds } else { 0.0 };
     f
 }
 

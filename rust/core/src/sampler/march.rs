@@ -5,28 +5,66 @@
 //!    point p(σ) solves g = 0, q = 0, n·(x − p) = σ: Newton on three equations whose Jacobian
 //!    rows ∇g, ∇q, n are well conditioned while the curve turns less than 90° from n.
 //! 2. Along the curve ds/dσ = 1/|k(p(σ))·n|, so the arc length is S(σ) = ∫₀^σ dσ'/|k·n|.
-//!    We integrate it with 3-, 4- or 6-point Gauss–Legendre chosen by κh (see [`rule`]), each
+//!    We integrate it with 3-, 4- or 6-point Gauss–Legendre chosen by κh (`quad.rs`), each
 //!    keeping the relative error below ~1e-15 for its range of substep lengths.
 //! 3. Solve S(σ) = h for σ by one Newton step with a second-order correction, starting from
 //!    σ₀ = h − κ²h³/6 (the chord of a circle); the quadrature is redone only if the first guess
 //!    was far off.
 //!
-//! Substeps are limited to κh ≤ 0.3 (κ = |c| at the substep's start, eq. 5) and to a maximum
-//! length fitted to the scene; a substep whose end tangent turns by more than 45° is halved.
-//! Each substep costs one Hessian evaluation (for c) and 4 to 8 plane solves of 2 to 3 Newton
-//! iterations on gradients. The position error per substep is at rounding level (~1e-16), so
-//! after thousands of frames it stays well under 1e-10 (see the README's Accuracy table).
+//! # Substep control
+//! Before a substep, from the frame at its start (κ = |c|, eq. 5; the singularity measure
+//! σ_s = |∇g×∇q|/(|∇g||∇q|) and its derivative σ_s' along the travel, [`Frame::dsigma`]):
+//! - κh ≤ 0.3 and h ≤ the scene's maximum step;
+//! - where σ_s > [`SIGMA_CROSSING`]: h ≤ 0.2 σ_s/|σ_s'|, a fifth of the distance to where σ_s
+//!   would vanish. Near a near-tangency σ_s ≈ √(σ_min² + u²/L²) at distance u from its
+//!   narrowest point (L the surfaces' length scale), so σ_s/|σ_s'| ≥ ρ²/u with
+//!   ρ = √(u² + σ_min²L²) the distance to the complex singular point of the parametrisation,
+//!   which bounds the Gauss–Legendre error, ~(h/4ρ)^{2m}. Approaching, the substeps shrink
+//!   geometrically down to the size of the turn (≈ σ_min L, where κ ≈ 1/ρ takes over) and grow
+//!   again leaving it, so that the quadrature sees the turn instead of jumping the gap beside
+//!   it; the 6-point rule is used while this limit binds.
+//!
+//! After it, from its nodes (no further evaluation, see `quad.rs`), the substep is rejected and
+//! retried shorter when
+//! - the end tangent turned by more than 45°, or a node's by more than ~78°;
+//! - the curvature between nodes, |Δk|/|Δp|, exceeds 0.45/h (the curve turns tighter inside
+//!   the substep than at its start): retried with h = 0.3/that curvature;
+//! - a node lies farther from its second-order seed than a quarter of the node spacing (Newton
+//!   found another branch);
+//! - σ_s fell below a quarter of its start value while above [`SIGMA_CROSSING`];
+//! - k_raw·n changed sign (the branch was left or a crossing passed) and bisection along the
+//!   plane sections finds no point with σ_s ≤ [`SIGMA_CROSSING`]: the substep jumped a gap.
+//!
+//! Each accepted substep costs one Hessian evaluation (the frame at its end, which gives c and
+//! σ_s' for the next one) and 4 to 8 plane solves of 2 to 3 Newton iterations on gradients; a
+//! rejected one costs only its plane solves. The position error per substep is at rounding
+//! level (~1e-16), so after thousands of frames it stays well under 1e-10 (see the README's
+//! Accuracy table).
 //!
 //! # Singular points
 //! Where ∇g × ∇q = 0 the tangent of eq. (3) is 0/0. Along a branch through a transversal
 //! self-crossing the cross product changes sign, so the march tracks the travel direction by
-//! continuity (the branch whose tangent continues the incoming one) and reports the crossing,
-//! located by bisection, in [`Sampling::singular_points`](super::Sampling::singular_points).
+//! continuity (the branch whose tangent continues the incoming one). A substep whose k_raw·n
+//! changes sign is accepted as a crossing only if bisection finds σ_s ≤ [`SIGMA_CROSSING`]
+//! inside it; the point is recorded with `crossing: true`. A passage whose σ_s has a minimum
+//! below [`SIGMA_NEAR`] without a crossing is followed round and recorded with
+//! `crossing: false` and its σ_min (golden-section search). Both are listed in
+//! [`Sampling::singular_points`](super::Sampling::singular_points), merged per point.
 
+use super::quad::rule_points;
 use super::SingularPoint;
 use crate::curve::{fmt_num, fmt_point, Curve, Frame};
 use crate::Error;
 use glam::DVec3;
+
+/// Crossing tolerance: a substep may continue straight across a point where the branch is
+/// left (k_raw·n changes sign) only if σ_s ≤ this somewhere inside it. Passages with a larger
+/// σ_min are always followed round their turn.
+pub const SIGMA_CROSSING: f64 = 1e-4;
+/// Passages with σ_min below this are reported in `singular_points`.
+pub const SIGMA_NEAR: f64 = 1e-2;
+/// The near-singularity rule: h ≤ BETA σ_s/|σ_s'| (module docs).
+const BETA: f64 = 0.2;
 
 /// Travel state: a point on the curve, the curve's frame there, and the orientation of travel
 /// relative to eq. (3)'s k.
@@ -39,40 +77,9 @@ pub struct MarchState {
     pub t: DVec3,
     /// +1 when travel follows ∇g×∇q, −1 when against it.
     pub orient: f64,
-}
-
-/// Gauss–Legendre nodes (positive half) and weights on [−1, 1], for 3, 4 and 6 points.
-const GL3: [(f64, f64); 2] =
-    [(0.0, 0.888_888_888_888_889), (0.774_596_669_241_483_4, 0.555_555_555_555_555_6)];
-const GL4: [(f64, f64); 2] =
-    [(0.339_981_043_584_856_3, 0.652_145_154_862_546_1), (0.861_136_311_594_052_6, 0.347_854_845_137_453_9)];
-const GL6: [(f64, f64); 3] = [
-    (0.238_619_186_083_196_9, 0.467_913_934_572_691),
-    (0.661_209_386_466_264_5, 0.360_761_573_048_138_6),
-    (0.932_469_514_203_152, 0.171_324_492_379_170_4),
-];
-
-/// The Gauss–Legendre rule for a substep with κh = `kh`: the m-point rule's error on
-/// S(σ) = ∫ dσ/|k·n| is about c_m (κh)^{2m} h, so 3 points suffice below κh = 0.003, 4 below
-/// 0.06 and 6 up to the substep limit 0.3, each keeping the relative error under ~1e-15.
-fn rule(kh: f64) -> (&'static [(f64, f64)], bool) {
-    if kh <= 0.003 {
-        (&GL3, true)
-    } else if kh <= 0.06 {
-        (&GL4, false)
-    } else {
-        (&GL6, false)
-    }
-}
-
-/// A solved quadrature node: its σ, the curve point and the unit tangent oriented along n.
-#[derive(Clone, Copy, Debug)]
-struct Node {
-    sigma: f64,
-    p: DVec3,
-    k: DVec3,
-    /// ±1: eq. (3)'s raw k (∇g×∇q normalised) is `raw * k`.
-    raw: f64,
+    /// A crossing was passed and σ_s has been rising since: the branch is smooth there, so the
+    /// near-singularity rule does not limit the substeps leaving it.
+    pub leaving_crossing: bool,
 }
 
 /// Most substeps one call to [`Marcher::advance`] may take.
@@ -83,15 +90,18 @@ pub struct Marcher<'a> {
     pub curve: &'a Curve,
     /// Longest substep, in scene units.
     pub max_step: f64,
-    /// Singular points crossed so far.
+    /// Singular points and near-singular passages met so far, one entry per passage (merged
+    /// per point by [`super::singular::merge`]).
     pub singular: Vec<SingularPoint>,
     /// Substeps accepted so far (each evaluated the frame, i.e. the Hessians, once).
     pub substeps: usize,
+    /// Substeps rejected by the substep control (no Hessian evaluated).
+    pub rejected: usize,
 }
 
 impl<'a> Marcher<'a> {
     pub fn new(curve: &'a Curve, max_step: f64) -> Marcher<'a> {
-        Marcher { curve, max_step, singular: Vec::new(), substeps: 0 }
+        Marcher { curve, max_step, singular: Vec::new(), substeps: 0, rejected: 0 }
     }
 
     /// Start on the curve: project `p0`, check it is regular, orient along k (or against it).
@@ -111,7 +121,7 @@ impl<'a> Marcher<'a> {
             )));
         }
         let orient = if reverse { -1.0 } else { 1.0 };
-        Ok(MarchState { p: pr.p, frame: f, t: orient * f.k, orient })
+        Ok(MarchState { p: pr.p, frame: f, t: orient * f.k, orient, leaving_crossing: false })
     }
 
     /// Advance `st` by the signed arc length `ds` (negative: backwards). `s_now` is the arc
@@ -135,24 +145,48 @@ impl<'a> Marcher<'a> {
             }
             let frame = st.frame;
             let kappa = frame.c.length();
-            let mut h = remaining.min(self.max_step).min(h_try * 2.0);
+            // travel n = raw_sign_before · k_raw(pa)
+            let raw_sign_before = st.orient * dir;
+            let dsig = raw_sign_before * frame.dsigma; // dσ_s/ds along n
+            if dsig < 0.0 {
+                st.leaving_crossing = false;
+            }
+            // Within the crossing tolerance the substep may jump straight across: it is not
+            // limited by the previous one (whose end may lie on the crossing itself).
+            let near_crossing = frame.sigma <= SIGMA_CROSSING;
+            let mut h = remaining.min(self.max_step);
+            if !near_crossing {
+                h = h.min(h_try * 2.0);
+            }
             if kappa > 0.0 {
                 h = h.min(0.3 / kappa);
             }
+            // Near-singularity rule (module docs).
+            let h_sigma = if !near_crossing && dsig != 0.0 && !(st.leaving_crossing && dsig > 0.0) {
+                BETA * frame.sigma / dsig.abs()
+            } else {
+                f64::INFINITY
+            };
+            h = h.min(h_sigma);
             let mut ok = None;
             for _ in 0..40 {
-                if let Some((pb, kb)) = self.substep(st.p, n, frame.c, h) {
-                    if kb.dot(n).abs() >= std::f64::consts::FRAC_1_SQRT_2 {
-                        ok = Some((pb, kb));
+                // The quadrature rule is chosen by the limiting rate: κ, or 0.3/h_σ.
+                let rate = kappa.max(0.3 / h_sigma);
+                match self.try_substep(st.p, n, &frame, rate, h, raw_sign_before) {
+                    Ok(r) => {
+                        ok = Some(r);
                         break;
                     }
+                    Err(h_next) => {
+                        self.rejected += 1;
+                        h = h_next;
+                    }
                 }
-                h *= 0.5;
             }
             // A substep this small means the curve ends here (e.g. at the edge of sqrt's domain)
             // or is singular beyond repair: stop instead of crawling.
             let ok = ok.filter(|_| h >= 1e-9 * self.max_step);
-            let Some((pb, kb)) = ok else {
+            let Some((pb, kb, crossing)) = ok else {
                 return Err(Error::new(format!(
                     "cannot advance along the curve from {} at arc length {} (the curve ends, \
                      turns back sharply or is singular there)",
@@ -160,17 +194,29 @@ impl<'a> Marcher<'a> {
                     fmt_num(s_now + dir * done)
                 )));
             };
+            let s_at_a = s_now + dir * done;
             // Orientation by continuity: travel keeps the side of the incoming tangent.
-            let raw_sign_before = st.orient * dir; // travel n = raw_sign_before · k_raw(pa)
             let raw_sign_after = if kb.dot(n) >= 0.0 { 1.0 } else { -1.0 };
-            if raw_sign_after != raw_sign_before {
-                self.locate_crossing(st.p, n, h, raw_sign_before, s_now + dir * done, dir);
-            }
-            n = raw_sign_after * kb;
+            let pa = st.p;
+            let n_new = raw_sign_after * kb;
             st.orient = raw_sign_after * dir;
             st.p = pb;
             st.frame = self.curve.frame(pb);
             self.substeps += 1;
+            if let Some(at) = crossing {
+                self.record(at, pa, n, frame.c, s_at_a, dir, true);
+                st.leaving_crossing = true;
+            } else if dsig < 0.0
+                && raw_sign_after * st.frame.dsigma >= 0.0
+                && frame.sigma.min(st.frame.sigma) < 2.0 * SIGMA_NEAR
+            {
+                // σ_s has its minimum inside this substep: a near-singular passage, followed.
+                let at = self.locate_passage(pa, n, frame.c, n.dot(pb - pa));
+                if at.1 < SIGMA_NEAR {
+                    self.record(at, pa, n, frame.c, s_at_a, dir, false);
+                }
+            }
+            n = n_new;
             remaining -= h;
             done += h;
             h_try = h;
@@ -178,100 +224,64 @@ impl<'a> Marcher<'a> {
         Err(Error::new(format!("gave up after {MAX_SUBSTEPS} substeps advancing from {}", fmt_point(st.p))))
     }
 
-    /// S(σ) = ∫₀^σ dσ'/|k·n| by Gauss–Legendre (see [`rule`]). The nodes are solved in order
-    /// along the curve, each seeded by a second-order step from the previous one
-    /// (p + τk + ½τ²c, τ = Δσ/|k·n|), so that Newton needs two iterations. Returns S and the last
-    /// node (σ, point, k oriented along n), which seeds the end point.
-    fn arc(&self, pa: DVec3, n: DVec3, c: DVec3, sigma: f64) -> Option<(f64, Node)> {
-        let (half, has_centre) = rule(sigma.abs() * c.length());
-        let mut sum = 0.0;
-        let mut prev = Node { sigma: 0.0, p: pa, k: n, raw: 1.0 };
-        // Nodes in increasing x: the negative half reversed, the centre, the positive half.
-        let neg = half.iter().rev().filter(|(x, _)| *x > 0.0).map(|&(x, w)| (-x, w));
-        let pos = half.iter().filter(|(x, _)| *x > 0.0 || has_centre).copied();
-        for (x, w) in neg.chain(pos) {
-            let node = self.next_node(&prev, pa, n, c, 0.5 * sigma * (1.0 + x))?;
-            sum += w / node.k.dot(n);
-            prev = node;
+    /// One substep of length `h` from `pa` (travel tangent `n`, frame `frame`), checked by the
+    /// substep control (module docs). Accepted: the end point, k_raw there, and the located
+    /// crossing if the crossing rule was applied. Rejected: the length to retry with.
+    fn try_substep(
+        &self,
+        pa: DVec3,
+        n: DVec3,
+        frame: &Frame,
+        rate: f64,
+        h: f64,
+        raw_sign_before: f64,
+    ) -> Result<(DVec3, DVec3, Option<(DVec3, f64, f64)>), f64> {
+        let Some(mut sub) = self.substep(pa, n, frame.c, rate, h) else { return Err(0.5 * h) };
+        if sub.k.dot(n).abs() < std::f64::consts::FRAC_1_SQRT_2 {
+            return Err(0.5 * h);
         }
-        Some((0.5 * sigma * sum, prev))
-    }
-
-    /// The curve point on the plane n·(x − pa) = σ, seeded from the node `prev`.
-    fn next_node(&self, prev: &Node, pa: DVec3, n: DVec3, c: DVec3, sigma: f64) -> Option<Node> {
-        let tau = (sigma - prev.sigma) / prev.k.dot(n);
-        let guess = prev.p + tau * prev.k + 0.5 * tau * tau * c;
-        let (p, k) = self.curve.solve_on_plane(guess, pa, n, sigma)?;
-        let raw = if k.dot(n) >= 0.0 { 1.0 } else { -1.0 };
-        let k = raw * k;
-        (k.dot(n) > 0.2).then_some(Node { sigma, p, k, raw })
-    }
-
-    /// One substep of arc length `h` from `pa` along the unit tangent `n`; `c` is the
-    /// curvature vector at `pa`. Returns the end point and the unit k (eq. 3, raw sign) there.
-    fn substep(&self, pa: DVec3, n: DVec3, c: DVec3, h: f64) -> Option<(DVec3, DVec3)> {
-        let kappa2 = c.length_squared();
-        let mut sigma = h - kappa2 * h * h * h / 6.0;
-        for _ in 0..6 {
-            let (s, last) = self.arc(pa, n, c, sigma)?;
-            let end = self.next_node(&last, pa, n, c, sigma)?;
-            let kn = end.k.dot(n);
-            // f = dS/dσ = 1/(k·n), f' = −(c·n)/(k·n)³ (c at the end approximated by c at pa).
-            let f = 1.0 / kn;
-            let fp = -c.dot(n) / (kn * kn * kn);
-            let r = h - s;
-            // Solve r = f δ + ½ f' δ² for the small root δ.
-            let d0 = r / f;
-            let d = d0 - 0.5 * fp * d0 * d0 / f;
-            if d.abs() <= 1e-5 * h {
-                let fin = if d == 0.0 { end } else { self.next_node(&end, pa, n, c, sigma + d)? };
-                // Return k with the raw sign of eq. (3), as the caller tracks orientation.
-                return Some((fin.p, fin.raw * fin.k));
-            }
-            sigma += d;
+        let kappa_a = frame.c.length();
+        if sub.seen.kappa * h > 0.45 {
+            return Err((0.3 / sub.seen.kappa).min(0.5 * h));
         }
-        None
-    }
-
-    /// Signed arc length from `pa` (travel tangent `n`, curvature vector `c` there) to a
-    /// nearby curve point `pb`.
-    pub fn arc_between(&self, pa: DVec3, n: DVec3, c: DVec3, pb: DVec3) -> f64 {
-        let sigma = n.dot(pb - pa);
-        self.arc(pa, n, c, sigma).map_or(sigma, |(s, _)| s)
-    }
-
-    /// A crossing lies within the substep from `pa` of length `h`: bisect on the sign of
-    /// k_raw·n along the plane sections and record the point of least σ.
-    fn locate_crossing(&mut self, pa: DVec3, n: DVec3, h: f64, sign_a: f64, s_at_a: f64, dir: f64) {
-        let (mut lo, mut hi) = (0.0, h * 1.05);
-        let mut best = (pa, f64::INFINITY, 0.0);
-        for _ in 0..60 {
-            let mid = 0.5 * (lo + hi);
-            let guess = pa + mid * n;
-            match self.curve.solve_on_plane(guess, pa, n, mid) {
-                Some((p, k)) => {
-                    let (_, sig) = self.curve.tangent(p);
-                    if sig < best.1 {
-                        best = (p, sig, mid);
-                    }
-                    if (k.dot(n) >= 0.0) == (sign_a > 0.0) {
-                        lo = mid;
-                    } else {
-                        hi = mid;
-                    }
-                }
-                None => hi = mid,
-            }
-            if hi - lo < 1e-13 {
-                break;
+        // The rule is chosen by the largest curvature seen, not only the one at the start.
+        if rule_points(sub.seen.kappa * h) > sub.seen.points {
+            match self.substep(pa, n, frame.c, sub.seen.kappa, h) {
+                Some(s2) => sub = s2,
+                None => return Err(0.5 * h),
             }
         }
-        let (p, sig, at) = best;
-        if sig < 1e-3 {
-            let s = s_at_a + dir * at;
-            if !self.singular.iter().any(|q| (q.p - p).length() < 1e-6) {
-                self.singular.push(SingularPoint { p, s, sigma: sig.max(0.0) });
+        let seen = sub.seen;
+        // Curvature varying fast inside the substep: modelled as κ ∝ e^{u/ℓ} with
+        // ℓ = h / ln(κ_max/κ_min), the m-point rule's relative error is about
+        // A (h/4ℓ)^{2m}, A = (κ_max h)²/2 the deviation of 1/|k·n| from 1. Keep it ≤ 1e-13
+        // (this model overestimates the measured error by ~1e4).
+        let (kmax, kmin) = (seen.kappa.max(kappa_a), seen.kappa_min.min(kappa_a));
+        let g = kmax / kmin.max(0.1 * kmax);
+        if g > 1.0 {
+            let a = 0.5 * (kmax * h).powi(2);
+            let e = a * (g.ln() / 4.0).powi(2 * seen.points as i32);
+            if e > 1e-13 {
+                return Err(0.5 * h);
             }
+        }
+        if seen.seed > 0.25 {
+            return Err(0.5 * h);
+        }
+        let sig_a = frame.sigma;
+        if sig_a > SIGMA_CROSSING && seen.sigma < 0.25 * sig_a {
+            return Err(0.5 * h);
+        }
+        let raw_sign_after = if sub.k.dot(n) >= 0.0 { 1.0 } else { -1.0 };
+        if raw_sign_after == raw_sign_before {
+            return Ok((sub.p, sub.k, None));
+        }
+        let at = self.locate_crossing(pa, n, n.dot(sub.p - pa), raw_sign_before);
+        if at.1 <= SIGMA_CROSSING {
+            Ok((sub.p, sub.k, Some(at)))
+        } else {
+            // k_raw·n flipped with σ_s > SIGMA_CROSSING all along: a jump across a gap.
+            Err(0.5 * h)
         }
     }
 }

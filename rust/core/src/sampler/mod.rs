@@ -16,10 +16,12 @@
 //! [`march`] (`sampler/march.rs`).
 
 mod march;
+mod quad;
+pub mod singular;
 #[cfg(test)]
 mod tests;
 
-pub use march::{MarchState, Marcher, MAX_SUBSTEPS};
+pub use march::{MarchState, Marcher, MAX_SUBSTEPS, SIGMA_CROSSING, SIGMA_NEAR};
 
 use crate::curve::{fmt_num, fmt_point, Curve, Frame, SINGULAR_SIGMA};
 use crate::speed::SpeedProfile;
@@ -91,13 +93,22 @@ impl Sample {
     }
 }
 
-/// A singular point passed by a sequence: where σ = |∇g×∇q|/(|∇g||∇q|) vanishes.
+/// A singular point passed by a sequence, where σ = |∇g×∇q|/(|∇g||∇q|) vanishes, or a
+/// near-singular passage, where σ has a minimum below [`SIGMA_NEAR`] (see `march.rs`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SingularPoint {
+    /// The point of least σ found (bisection for a crossing, golden-section search for a passage).
     pub p: DVec3,
-    /// Arc length from the start where the sequence crosses it (approximate to 1e-9).
+    /// Arc length from the start where a sequence first meets it.
     pub s: f64,
+    /// σ at `p`: ≤ [`SIGMA_CROSSING`] for a crossing, σ_min of the passage otherwise.
     pub sigma: f64,
+    /// True when the crossing rule was applied (the march continued straight onto the branch
+    /// continuing the incoming tangent); false when the march followed the curve round.
+    pub crossing: bool,
+    /// How many times one sequence passes it (the most over the marched sequences: the
+    /// velocity sequence for `exact`, the linear one for the eq. (10) methods).
+    pub crossings: usize,
 }
 
 /// Frame timing of a sequence.
@@ -116,6 +127,9 @@ impl Timing {
 
 /// The sequences may travel at most this many times the longest substep in all.
 pub const MAX_TRAVEL_STEPS: f64 = 1e5;
+
+/// Singular points closer than this times `max_step` are one point ([`singular::merge`]).
+pub const MERGE_TOL: f64 = 1e-5;
 
 /// Everything a sampling run needs.
 pub struct SampleSpec<'a> {
@@ -309,10 +323,11 @@ pub fn sample(spec: &SampleSpec, with_exact: bool) -> Result<Sampling, Error> {
             taylor(spec.curve, st0, &vel_targets, spec.timing.fps, spec.method == Method::TaylorProjected)?
         }
     };
+    let met_velocity = std::mem::take(&mut m.singular);
     let linear = march_to(&mut m, st0, &linear_targets(spec.timing, length), "linear")?;
-    let mut singular_points = std::mem::take(&mut m.singular);
-    singular_points.sort_by(|a, b| a.s.abs().total_cmp(&b.s.abs()));
-    singular_points.dedup_by(|a, b| (a.p - b.p).length() < 1e-6);
+    let met_linear = std::mem::take(&mut m.singular);
+    // One entry per point: points within 1e-5 max_step (1e-6 of a scene's box diagonal) merge.
+    let singular_points = singular::merge(&[&met_velocity, &met_linear], MERGE_TOL * spec.max_step);
     let exact = if with_exact && spec.method != Method::Exact {
         // The reference's own crossings are not the method's: keep them out of the list.
         let mut mx = Marcher::new(spec.curve, spec.max_step);
