@@ -6,11 +6,21 @@
 //! stops when it comes back to its start (a closed component), leaves the scene bounds, or
 //! reaches [`MAX_POINTS`]. For an open component it then traces the other way from the start.
 //!
+//! Near-singular passages (where the surfaces are nearly tangent and the curve turns tightly
+//! beside a narrow gap) get the exact march's treatment (`sampler/march.rs`): the step is also
+//! limited to ½ σ/|σ'| (σ = |∇g×∇q|/(|∇g||∇q|), σ' = dσ/ds from the frame) while
+//! σ > [`SIGMA_CROSSING`]; a step is retried shorter when its tangent turned faster than the
+//! start's curvature allows (κ·h²/8 > 4 tol for κ from the turn), when the projection moved the
+//! predictor by more than a quarter of the step (another branch), or when eq. (3)'s k flipped
+//! against the travel (the branch was left) although σ stayed above [`SIGMA_CROSSING`] at both
+//! ends. So the trace follows the turn and only continues straight across a true crossing.
+//!
 //! [`trace_all`] finds every component inside the bounds: it seeds from grid cells where both
 //! g and q change sign, projects each seed onto the curve, traces it unless it lies on a
 //! component already found, and returns the polylines.
 
 use crate::curve::Curve;
+use crate::sampler::SIGMA_CROSSING;
 use crate::Error;
 use glam::DVec3;
 
@@ -44,18 +54,36 @@ fn trace_dir(curve: &Curve, p0: DVec3, t0: DVec3, bounds: &[DVec3; 2], tol: f64)
         let f = curve.frame(p);
         let kappa = f.c.length();
         let mut h = if kappa > 0.0 { (8.0 * tol / kappa).sqrt().min(h_max) } else { h_max };
+        // eq. (3)'s k at p is raw·t.
+        let raw = if f.k.dot(t) >= 0.0 { 1.0 } else { -1.0 };
+        if f.sigma > SIGMA_CROSSING && f.dsigma != 0.0 {
+            h = h.min(0.5 * f.sigma / f.dsigma.abs());
+        }
         h = h.max(diag * 1e-6);
         let c = if f.c.is_finite() { f.c } else { DVec3::ZERO };
         let mut next = None;
         for _ in 0..20 {
             let guess = p + h * t + 0.5 * h * h * c;
             if let Ok(pr) = curve.project(guess) {
-                let (k, _) = curve.tangent(pr.p);
-                let k = k.normalize_or_zero();
+                let (kr, sig_b) = curve.tangent(pr.p);
+                let k = kr.normalize_or_zero();
                 let d = pr.p - p;
                 let dl = d.length();
+                // The turn seen by the step, as a curvature: faster than the start's means the
+                // step entered a tight turn.
+                let turn = (k.dot(t).abs().min(1.0)).acos() / dl.max(1e-300);
+                let flipped = k.dot(t) < 0.0 && raw > 0.0 || k.dot(t) > 0.0 && raw < 0.0;
+                let jumped = flipped && f.sigma.min(sig_b) > SIGMA_CROSSING;
+                let too_tight = turn * h * h / 8.0 > 4.0 * tol && h > diag * 1e-6;
+                let off_seed = (pr.p - guess).length() > 0.25 * h;
                 // Accept when the step went forward and the tangent turned < 45°.
-                if dl > 0.0 && d.dot(t) > 0.5 * dl && (k.dot(t).abs() > 0.7 || k == DVec3::ZERO) {
+                if dl > 0.0
+                    && d.dot(t) > 0.5 * dl
+                    && (k.dot(t).abs() > 0.7 || k == DVec3::ZERO)
+                    && !jumped
+                    && !too_tight
+                    && !off_seed
+                {
                     let kn = if k == DVec3::ZERO {
                         d / dl
                     } else if k.dot(t) >= 0.0 {

@@ -65,6 +65,8 @@ pub const SIGMA_CROSSING: f64 = 1e-4;
 pub const SIGMA_NEAR: f64 = 1e-2;
 /// The near-singularity rule: h ≤ BETA σ_s/|σ_s'| (module docs).
 const BETA: f64 = 0.2;
+/// Below this σ_s the substep limits tighten to κh ≤ 0.2 and h ≤ 0.15 σ_s/|σ_s'|.
+const SIGMA_TIGHT: f64 = 0.1;
 
 /// Travel state: a point on the curve, the curve's frame there, and the orientation of travel
 /// relative to eq. (3)'s k.
@@ -81,6 +83,10 @@ pub struct MarchState {
     /// near-singularity rule does not limit the substeps leaving it.
     pub leaving_crossing: bool,
 }
+
+/// An accepted substep: the end point, eq. (3)'s raw k there, and the located crossing
+/// (point, σ, plane offset) when the crossing rule was applied.
+type Accepted = (DVec3, DVec3, Option<(DVec3, f64, f64)>);
 
 /// Most substeps one call to [`Marcher::advance`] may take.
 pub const MAX_SUBSTEPS: usize = 200_000;
@@ -158,12 +164,14 @@ impl<'a> Marcher<'a> {
             if !near_crossing {
                 h = h.min(h_try * 2.0);
             }
+            // Where σ_s < 0.1 the nearest complex singular point is close (≈ σ_s L): tighter limits.
+            let tight = frame.sigma < SIGMA_TIGHT;
             if kappa > 0.0 {
-                h = h.min(0.3 / kappa);
+                h = h.min(if tight { 0.2 } else { 0.3 } / kappa);
             }
             // Near-singularity rule (module docs).
             let h_sigma = if !near_crossing && dsig != 0.0 && !(st.leaving_crossing && dsig > 0.0) {
-                BETA * frame.sigma / dsig.abs()
+                (if tight { 0.15 } else { BETA }) * frame.sigma / dsig.abs()
             } else {
                 f64::INFINITY
             };
@@ -184,8 +192,9 @@ impl<'a> Marcher<'a> {
                 }
             }
             // A substep this small means the curve ends here (e.g. at the edge of sqrt's domain)
-            // or is singular beyond repair: stop instead of crawling.
-            let ok = ok.filter(|_| h >= 1e-9 * self.max_step);
+            // or is singular beyond repair: stop instead of crawling. (Unless it is all that is
+            // left of the step, e.g. the last sliver of a frame next to a stop in the speed.)
+            let ok = ok.filter(|_| h >= (1e-9 * self.max_step).min(remaining));
             let Some((pb, kb, crossing)) = ok else {
                 return Err(Error::new(format!(
                     "cannot advance along the curve from {} at arc length {} (the curve ends, \
@@ -235,12 +244,11 @@ impl<'a> Marcher<'a> {
         rate: f64,
         h: f64,
         raw_sign_before: f64,
-    ) -> Result<(DVec3, DVec3, Option<(DVec3, f64, f64)>), f64> {
+    ) -> Result<Accepted, f64> {
         let Some(mut sub) = self.substep(pa, n, frame.c, rate, h) else { return Err(0.5 * h) };
         if sub.k.dot(n).abs() < std::f64::consts::FRAC_1_SQRT_2 {
             return Err(0.5 * h);
         }
-        let kappa_a = frame.c.length();
         if sub.seen.kappa * h > 0.45 {
             return Err((0.3 / sub.seen.kappa).min(0.5 * h));
         }
@@ -252,18 +260,10 @@ impl<'a> Marcher<'a> {
             }
         }
         let seen = sub.seen;
-        // Curvature varying fast inside the substep: modelled as κ ∝ e^{u/ℓ} with
-        // ℓ = h / ln(κ_max/κ_min), the m-point rule's relative error is about
-        // A (h/4ℓ)^{2m}, A = (κ_max h)²/2 the deviation of 1/|k·n| from 1. Keep it ≤ 1e-13
-        // (this model overestimates the measured error by ~1e4).
-        let (kmax, kmin) = (seen.kappa.max(kappa_a), seen.kappa_min.min(kappa_a));
-        let g = kmax / kmin.max(0.1 * kmax);
-        if g > 1.0 {
-            let a = 0.5 * (kmax * h).powi(2);
-            let e = a * (g.ln() / 4.0).powi(2 * seen.points as i32);
-            if e > 1e-13 {
-                return Err(0.5 * h);
-            }
+        // Curvature growing inside a substep that is not short for it: the integrand varies on
+        // a scale the start did not see; retry shorter.
+        if seen.kappa * h > 0.005 && seen.kappa > 1.5 * frame.c.length() {
+            return Err(0.5 * h);
         }
         if seen.seed > 0.25 {
             return Err(0.5 * h);

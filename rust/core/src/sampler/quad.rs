@@ -61,8 +61,6 @@ pub(super) struct Seen {
     /// Largest |k_{i+1} − k_i| / |p_{i+1} − p_i| over consecutive nodes: the curvature inside
     /// the substep, which κ at its start does not see.
     pub kappa: f64,
-    /// Least of the same.
-    pub kappa_min: f64,
     /// Points of the Gauss–Legendre rule used.
     pub points: usize,
     /// Largest |p_i − seed_i| / |p_i − p_{i−1}|: a node far from its second-order seed was
@@ -74,14 +72,14 @@ pub(super) struct Seen {
 
 impl Seen {
     fn new() -> Seen {
-        Seen { kappa: 0.0, kappa_min: f64::INFINITY, seed: 0.0, sigma: f64::INFINITY, points: 0 }
+        Seen { kappa: 0.0, seed: 0.0, sigma: f64::INFINITY, points: 0 }
     }
     fn add(&mut self, prev: &Node, node: &Node, guess: DVec3) {
         let dp = (node.p - prev.p).length();
-        if dp > 0.0 {
+        // Spacings near rounding say nothing about the curve.
+        if dp > 1e-11 * (1.0 + node.p.length()) {
             let kappa = (node.k - prev.k).length() / dp;
             self.kappa = self.kappa.max(kappa);
-            self.kappa_min = self.kappa_min.min(kappa);
             self.seed = self.seed.max((node.p - guess).length() / dp);
         }
         self.sigma = self.sigma.min(node.sig);

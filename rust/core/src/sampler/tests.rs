@@ -239,3 +239,59 @@ mod props {
         }
     }
 }
+
+fn preset(name: &str) -> crate::Scene {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures/presets/");
+    crate::Scene::from_json_str(&std::fs::read_to_string(format!("{dir}{name}.json")).unwrap()).unwrap()
+}
+
+fn sample_scene(sc: &crate::Scene, method: Method) -> Result<Sampling, Error> {
+    let spec = SampleSpec {
+        curve: sc.curve(),
+        start: sc.start,
+        reverse: sc.reverse,
+        speed: &sc.speed,
+        timing: sc.timing(),
+        method,
+        max_step: sc.max_step(),
+    };
+    sample(&spec, false)
+}
+
+/// Issue #11: each singular point is listed once, with the number of times a sequence crosses
+/// it. Viviani's preset crosses its double point (2, 0, 0) twice in 6 s; the crossing
+/// cylinders' preset (about 3.9 of the ellipse y = z, 7.64 long, from (0, 1, 1)) crosses
+/// (1, 0, 0) once, at arc length 1.91. The same list for exact and for taylor (whose linear sequence finds them).
+#[test]
+fn singular_points_listed_once_with_their_crossings() {
+    let viv = preset("viviani");
+    let cyl = preset("crossing-cylinders");
+    for (sc, method) in [(&viv, Method::Exact), (&viv, Method::Taylor), (&cyl, Method::Exact)] {
+        let out = sample_scene(sc, method).unwrap();
+        let sp = &out.singular_points;
+        for (i, a) in sp.iter().enumerate() {
+            for b in &sp[i + 1..] {
+                assert!((a.p - b.p).length() > 1e-3, "{method:?}: listed twice: {sp:?}");
+            }
+        }
+        if std::ptr::eq(sc, &viv) {
+            assert_eq!(sp.len(), 1, "{method:?}: {sp:?}");
+            assert!((sp[0].p - DVec3::new(2.0, 0.0, 0.0)).length() < 1e-6, "{sp:?}");
+            assert_eq!(sp[0].crossings, 2, "{method:?}: {sp:?}");
+            assert!(sp[0].crossing && sp[0].sigma <= SIGMA_CROSSING);
+        } else {
+            assert_eq!(sp.len(), 1, "{sp:?}");
+            assert!((sp[0].p - DVec3::new(1.0, 0.0, 0.0)).length() < 1e-6, "{sp:?}");
+            assert_eq!(sp[0].crossings, 1, "{sp:?}");
+            assert!(sp[0].crossing);
+        }
+    }
+    // Crossed by the velocity sequence there and back (v = 1.5 − t/2: out to s = 2.25 past the
+    // crossing at 1.91, then back to 0): twice.
+    let c = curve("x^2 + y^2 - 1", "x^2 + z^2 - 1");
+    let r2 = std::f64::consts::FRAC_1_SQRT_2;
+    let sp = SpeedProfile::new(Interp::Linear, vec![Knot::new(0.0, 1.5), Knot::new(6.0, -1.5)]).unwrap();
+    let out = run(&c, DVec3::new(0.0, r2, r2), &sp, 24.0, 6.0, Method::Exact);
+    assert_eq!(out.singular_points.len(), 1, "{:?}", out.singular_points);
+    assert_eq!(out.singular_points[0].crossings, 2, "{:?}", out.singular_points);
+}
