@@ -139,6 +139,21 @@ fn random_curves_against_the_reference() {
     let _ = crossings;
 }
 
+/// Curves of the 1000-curve run that once failed: 259 and 889 (curvature growing 5–7× inside
+/// one substep: 3e-10 and 1e-10 off), 724 and 868 (refused: a successful sliver of a frame next
+/// to a stop in the speed was taken for a failure).
+#[test]
+fn random_curve_regressions() {
+    for i in [259, 889, 724, 868] {
+        match run_random(i, 3.0, REF_TOL) {
+            Outcome::Compared { err, crossing } => {
+                assert!(err < 1e-10 && !crossing, "curve {i}: error {err:.2e}");
+            }
+            Outcome::Refused(e) => panic!("curve {i}: {e}"),
+        }
+    }
+}
+
 #[test]
 #[ignore]
 fn report_issue_rows() {

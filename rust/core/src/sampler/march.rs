@@ -14,9 +14,10 @@
 //! # Substep control
 //! Before a substep, from the frame at its start (κ = |c|, eq. 5; the singularity measure
 //! σ_s = |∇g×∇q|/(|∇g||∇q|) and its derivative σ_s' along the travel, [`Frame::dsigma`]):
-//! - κh ≤ 0.3 and h ≤ the scene's maximum step;
-//! - where σ_s > [`SIGMA_CROSSING`]: h ≤ 0.2 σ_s/|σ_s'|, a fifth of the distance to where σ_s
-//!   would vanish. Near a near-tangency σ_s ≈ √(σ_min² + u²/L²) at distance u from its
+//! - κh ≤ 0.3 (0.2 where σ_s < 0.1) and h ≤ the scene's maximum step;
+//! - where σ_s > [`SIGMA_CROSSING`]: h ≤ 0.2 σ_s/|σ_s'| (0.15 where σ_s < 0.1), a fifth of the
+//!   distance to where σ_s would vanish; not on the way out of a crossing just passed, where the
+//!   branch is smooth. Near a near-tangency σ_s ≈ √(σ_min² + u²/L²) at distance u from its
 //!   narrowest point (L the surfaces' length scale), so σ_s/|σ_s'| ≥ ρ²/u with
 //!   ρ = √(u² + σ_min²L²) the distance to the complex singular point of the parametrisation,
 //!   which bounds the Gauss–Legendre error, ~(h/4ρ)^{2m}. Approaching, the substeps shrink
@@ -28,7 +29,9 @@
 //! retried shorter when
 //! - the end tangent turned by more than 45°, or a node's by more than ~78°;
 //! - the curvature between nodes, |Δk|/|Δp|, exceeds 0.45/h (the curve turns tighter inside
-//!   the substep than at its start): retried with h = 0.3/that curvature;
+//!   the substep than at its start): retried with h = 0.3/that curvature; or it exceeds 1.5×
+//!   the start's κ while above 0.005/h (curvature growing inside the substep); the quadrature
+//!   rule is in any case chosen by the largest curvature seen;
 //! - a node lies farther from its second-order seed than a quarter of the node spacing (Newton
 //!   found another branch);
 //! - σ_s fell below a quarter of its start value while above [`SIGMA_CROSSING`];
