@@ -154,3 +154,15 @@ test('README screenshots are the ones the suite takes', () => {
     assert.ok(fs.existsSync(path.join(ROOT, m[1])), `${m[1]} exists`);
   }
 });
+
+test("Viviani's double point is listed once, crossed twice", async () => {
+  const { page } = await openPage(browser, server.url);
+  await choosePreset(page, 'viviani');
+  for (const method of ['exact', 'taylor']) {
+    if (method !== 'exact') await editAndWait(page, () => page.getByLabel('Method').selectOption(method));
+    const status = await page.textContent('#status');
+    const points = status.match(/singular point \([^)]*\) crossed \d+×/g) ?? [];
+    assert.deepEqual(points, ['singular point (2, 0, 0) crossed 2×'], `${method}: ${status}`);
+  }
+  await page.close();
+});

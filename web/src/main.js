@@ -225,7 +225,17 @@ async function main() {
 
   function showStatus(b) {
     const S = layout.singular;
-    const sing = b.singular.length / S.Stride;
+    const n = b.singular.length / S.Stride;
+    const parts = [];
+    for (let i = 0; i < n; i++) {
+      const r = b.singular.subarray(i * S.Stride, (i + 1) * S.Stride);
+      const at = `(${[r[S.P], r[S.P + 1], r[S.P + 2]].map((x) => +x.toFixed(3)).join(', ')})`;
+      parts.push(
+        r[S.Crossing] > 0.5
+          ? `singular point ${at} crossed ${r[S.Crossings]}×`
+          : `near-singular passage ${at} (σ = ${r[S.Sigma].toPrecision(2)}) followed round`,
+      );
+    }
     const missV = countUnreached(b.velocity.arm);
     const missL = countUnreached(b.linear.arm);
     const armText = !b.velocity.arm
@@ -235,7 +245,7 @@ async function main() {
         : ' · arm: every target reached';
     $('status').textContent =
       `${b.count} samples per sequence · method ${b.method} · arc length ${b.length.toFixed(4)}` +
-      (sing ? ` · ${sing} singular point${sing > 1 ? 's' : ''} crossed` : '') +
+      parts.map((p) => ` · ${p}`).join('') +
       armText;
   }
 

@@ -96,7 +96,7 @@ fn bad_input_exits_2_with_one_line() {
             r#"{"surfaces": {"g": "x^2+y^2+z^2-1", "q": "z-0.6"}, "start": [0,0,0.6], "speed": {"knots": [[0,1],[1,1]]}}"#,
         ),
     );
-    assert!(e.contains("start point (0, 0, 0.6) is not near the curve g=q=0"), "{e}");
+    assert!(e.contains("start: point (0, 0, 0.6) is not near the curve g=q=0"), "{e}");
 }
 
 /// The corpus of bad scenes in tests/fixtures/bad/: each must exit 2 with one line on stderr

@@ -127,15 +127,18 @@ pub enum SpeedField {
     Stride = 4,
 }
 
-/// Offsets into [`Bundle::singular_points`], per point: xyz, the arc length where it is
-/// crossed, and σ there.
+/// Offsets into [`Bundle::singular_points`], per point: xyz, the arc length where it is first
+/// met, σ there, 1 when the crossing rule was applied (σ reached 0: a true crossing) or 0 for a
+/// near passage followed round, and how many times a sequence passes it.
 #[wasm_bindgen]
 #[derive(Clone, Copy, Debug)]
 pub enum SingularField {
     P = 0,
     S = 3,
     Sigma = 4,
-    Stride = 5,
+    Crossing = 5,
+    Crossings = 6,
+    Stride = 7,
 }
 
 /// Offsets into [`Bundle::frame_errors`], per frame of the velocity sequence: the method's
@@ -375,7 +378,9 @@ impl Bundle {
             .sampling
             .singular_points
             .iter()
-            .flat_map(|p| [p.p.x, p.p.y, p.p.z, p.s, p.sigma])
+            .flat_map(|p| {
+                [p.p.x, p.p.y, p.p.z, p.s, p.sigma, f64::from(u8::from(p.crossing)), p.crossings as f64]
+            })
             .collect();
         Float64Array::from(&v[..])
     }

@@ -115,19 +115,19 @@ impl<'a> Marcher<'a> {
 
     /// Start on the curve: project `p0`, check it is regular, orient along k (or against it).
     pub fn start(&self, p0: DVec3, reverse: bool) -> Result<MarchState, Error> {
-        let pr = self
-            .curve
-            .project(p0)
-            .map_err(|e| Error::new(e.to_string().replacen("point ", "start point ", 1)))?;
+        let pr = self.curve.project(p0).map_err(|e| Error::at("start", e))?;
         let f = self.curve.frame(pr.p);
         if !(f.sigma > 1e-7) {
-            return Err(Error::new(format!(
-                "start point {} projects to {}, a singular point of g=q=0 (σ = {}): the surfaces are \
+            return Err(Error::at(
+                "start",
+                format!(
+                    "point {} projects to {}, a singular point of g=q=0 (σ = {}): the surfaces are \
                  tangent there, so the curve is a single point, empty, or crosses itself; move the start",
-                fmt_point(p0),
-                fmt_point(pr.p),
-                fmt_num(f.sigma)
-            )));
+                    fmt_point(p0),
+                    fmt_point(pr.p),
+                    fmt_num(f.sigma)
+                ),
+            ));
         }
         let orient = if reverse { -1.0 } else { 1.0 };
         Ok(MarchState { p: pr.p, frame: f, t: orient * f.k, orient, leaving_crossing: false })

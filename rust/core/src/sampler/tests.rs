@@ -177,7 +177,7 @@ fn tangent_surfaces_give_a_clear_error() {
     let e = sample_err("x^2 + y^2 + z^2 - 1", "z - 1", DVec3::new(0.0, 0.0, 1.0));
     assert!(e.contains("singular point of g=q=0"), "{e}");
     let e = sample_err("x^2 + y^2 + z^2 - 1", "z - 0.6", DVec3::new(0.0, 0.0, 0.6));
-    assert!(e.starts_with("start point (0, 0, 0.6) is not near the curve g=q=0: residual"), "{e}");
+    assert!(e.starts_with("start: point (0, 0, 0.6) is not near the curve g=q=0: residual"), "{e}");
 }
 
 mod props {

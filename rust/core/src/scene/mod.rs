@@ -35,7 +35,8 @@
 //! Every error is a [`crate::Error`] whose [`field`](crate::Error::field) is the path of the
 //! offending value (`fps`, `speed.knots[1]`, `surfaces.g`, `arm.limits.elbow`; `scene` for the
 //! text as a whole), and which displays as `field: message`. Errors found while sampling
-//! (`start point …`, `frame n: …`) have no field.
+//! have the field `start` when the start cannot be used (`start: point … is not near the
+//! curve`), and none when they are about a frame (`frame n: …`).
 //!
 //! # Files
 //! `mod.rs`: [`Scene`], the top-level keys and the scene's methods; `fields.rs`: the JSON helpers

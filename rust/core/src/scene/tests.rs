@@ -140,7 +140,7 @@ fn errors_carry_the_field_as_data() {
 /// Every bad scene of tests/fixtures/bad/ that fails to parse names, as its field, the field its
 /// entry in expect.json names; the text starts with that field. A knot error names the knot
 /// (`speed.knots[2]` where expect.json says `speed.knots`). Entries that parse (their error comes
-/// from sampling: `frame …`, `start point …`, `speed` overflow) are skipped.
+/// from sampling: `frame …`, `start: point …`, `speed` overflow) are skipped.
 #[test]
 fn bad_fixtures_name_their_field() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures/bad");

@@ -29,7 +29,7 @@ fn pose_json(p: &ArmPose) -> Value {
 impl Solution {
     /// The samples, singular points and arm angles as JSON (`velocurve sample`'s output):
     /// `{"version", "method", "length", "velocity": [{"t", "s", "p", "v", "residual"}…],
-    /// "linear": [{"t", "s", "p"}…], "singular_points": [{"p", "s", "sigma"}…],
+    /// "linear": [{"t", "s", "p"}…], "singular_points": [{"p", "s", "sigma", "crossing", "crossings"}…],
     /// "arm": {"config", "channels", "velocity": [pose…], "linear": [pose…]}}`, a pose being
     /// `{"shoulder", "elbow", "wrist"}` (degrees, in `channels` order), `"reached"`, `"distance"`.
     pub fn to_json(&self) -> Value {
@@ -43,7 +43,9 @@ impl Solution {
                 .sampling
                 .singular_points
                 .iter()
-                .map(|p| json!({"p": p.p.to_array(), "s": p.s, "sigma": p.sigma}))
+                .map(|p| {
+                    json!({"p": p.p.to_array(), "s": p.s, "sigma": p.sigma, "crossing": p.crossing, "crossings": p.crossings})
+                })
                 .collect::<Vec<_>>(),
             "arm": {
                 "config": self.arm.config.to_json(),
