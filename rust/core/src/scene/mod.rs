@@ -30,6 +30,7 @@
 //! | `bounds` | `[[xmin, ymin, zmin], [xmax, ymax, zmax]]`, each min < max, at most 1e6 across |
 //! | `resolution` | an integer from 2 to [`crate::mesh::MAX_RESOLUTION`] |
 //! | `arm` | the arm (section 2.4 of the paper), see [`ArmConfig::from_json`]: `base`, `lengths` (required), `pole`, `pole_is_point`, `hand`, `hand_dir`, `limits` `{elbow, shoulder_cone, wrist_cone}`, `soft`, `rest_dir` |
+//! | `limits` | kinematic limits, each optional and positive ([`crate::limits::Limits`]): `speed`, `tangential_acceleration`, `normal_acceleration`, `acceleration` (\|p̈\|), `jerk` (\|d³p/dt³\|), `axis_speed` and `axis_acceleration` (`[x, y, z]`), `joint_speed` (deg/s) and `joint_acceleration` (deg/s²) for every joint channel. `velocurve fit` writes its result as a `kochanek-bartels` profile whose tensions and biases make it the fitted C¹ piecewise cubic v(t) (knots (tᵢ, vᵢ) with v̇(tᵢ) chosen; see [`crate::topp`]), or a `linear` one without `jerk` |
 //!
 //! # Errors
 //! Every error is a [`crate::Error`] whose [`field`](crate::Error::field) is the path of the
@@ -39,17 +40,19 @@
 //!
 //! # Files
 //! `mod.rs`: [`Scene`], the top-level keys and the scene's methods; `fields.rs`: the JSON helpers
-//! shared by the whole parser; `speed.rs`: `speed`; `arm.rs`: `arm`
+//! shared by the whole parser; `speed.rs`: `speed`; `limits.rs`: `limits`; `arm.rs`: `arm`
 //! ([`ArmConfig::from_json`], [`ArmConfig::to_json`]).
 
 mod arm;
 mod fields;
+mod limits;
 mod speed;
 #[cfg(test)]
 mod tests;
 
 use crate::curve::Curve;
 use crate::ik::ArmConfig;
+use crate::limits::Limits;
 use crate::mesh::{check_resolution, MAX_RESOLUTION};
 use crate::sampler::{Method, Timing};
 use crate::speed::{Interp, SpeedProfile};
@@ -57,6 +60,7 @@ use crate::surface::Surface;
 use crate::Error;
 use fields::{check_keys, expr_text, number, object, short, type_name, vec3};
 use glam::DVec3;
+use limits::{limits_json, parse_limits};
 use serde_json::{json, Map, Value};
 use speed::parse_speed;
 
@@ -88,6 +92,8 @@ pub struct Scene {
     pub resolution: u32,
     /// The arm; `None` places it automatically ([`ArmConfig::auto`]).
     pub arm: Option<ArmConfig>,
+    /// Kinematic limits (`limits`), checked by `velocurve sample` and honoured by `velocurve fit`.
+    pub limits: Option<Limits>,
     /// g = q = 0 compiled from `g`, `q` and `params` (eq. 1).
     compiled: Compiled,
 }
@@ -137,6 +143,7 @@ impl Scene {
                 "bounds",
                 "resolution",
                 "arm",
+                "limits",
             ],
         )?;
         if let Some(ver) = m.get("version") {
@@ -268,6 +275,7 @@ impl Scene {
             None => None,
             Some(v) => Some(ArmConfig::from_json(v)?),
         };
+        let limits = m.get("limits").map(parse_limits).transpose()?;
         // Compiling reports expression errors now, and is done once per scene.
         let compiled = Compiled(compile(&g, &q, &params)?);
         Ok(Scene {
@@ -283,6 +291,7 @@ impl Scene {
             bounds,
             resolution,
             arm,
+            limits,
             compiled,
         })
     }
@@ -314,6 +323,9 @@ impl Scene {
         });
         if let Some(arm) = &self.arm {
             v["arm"] = arm.to_json();
+        }
+        if let Some(l) = &self.limits {
+            v["limits"] = limits_json(l);
         }
         v
     }

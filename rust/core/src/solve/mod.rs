@@ -12,6 +12,10 @@
 //!             └─ trace:  every component of the curve in the box, for display (reused from a
 //!                        previous solution when g, q, params, bounds and start are unchanged)
 //! ```
+//! On request, not in every solve: the kinematics of each sequence ([`Solution::kinematics`]:
+//! velocity, acceleration, jerk, joint rates; the jerk costs two frame evaluations per sample)
+//! and the frames over the scene's limits ([`Solution::violations`]), each computed once and
+//! kept.
 //! Meshes are not part of a solution: they depend on g, q, params, bounds and resolution only,
 //! so [`Scene::mesh_key`] says when a mesh can be kept and [`Solution::mesh`] makes one from
 //! the solution's compiled surfaces.
@@ -23,6 +27,8 @@
 mod output;
 
 use crate::ik::{solve_sequence, ArmConfig, ArmPose, Target};
+use crate::kinematics::{sequence_kinematics, Kinematics};
+use crate::limits::{violations, Violation};
 use crate::mesh::{Mesh, Mesher};
 use crate::sampler::{method_errors, sample, Method, MethodErrors, Sample, SampleSpec, Sampling};
 use crate::scene::Scene;
@@ -30,6 +36,7 @@ use crate::surface::eval_counts;
 use crate::trace::{trace_scene, Polyline};
 use crate::Error;
 use std::hash::{Hash, Hasher};
+use std::sync::OnceLock;
 
 /// Which sequence of a solution.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -107,6 +114,15 @@ pub struct Solution {
     /// The traced components inside the box; index 0 is the one through the start.
     pub components: Vec<Polyline>,
     pub stats: SolveStats,
+    /// The kinematics of the velocity and linear sequences, computed on first request.
+    kinematics: [OnceLock<Vec<Kinematics>>; 2],
+}
+
+/// The frames of one sequence over one limit (see [`crate::limits::violations`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SequenceViolation {
+    pub sequence: Sequence,
+    pub violation: Violation,
 }
 
 /// A hash of the scene parts a result depends on (stable for a given build).
@@ -186,7 +202,15 @@ impl Scene {
             trace_reused: reuse.is_some(),
         };
         debug_assert_eq!(c3.hessians, c2.hessians, "errors and arm must not evaluate Hessians");
-        Ok(Solution { scene: self.clone(), sampling, errors, arm, components, stats })
+        Ok(Solution {
+            scene: self.clone(),
+            sampling,
+            errors,
+            arm,
+            components,
+            stats,
+            kinematics: Default::default(),
+        })
     }
 }
 
@@ -222,6 +246,34 @@ impl Solution {
             Sequence::Velocity => &self.sampling.velocity,
             Sequence::Linear => &self.sampling.linear,
         }
+    }
+
+    /// The kinematics of `seq`, one per sample ([`crate::kinematics`]): computed on the first
+    /// call (two frame evaluations per sample, for dc/ds) and kept.
+    pub fn kinematics(&self, seq: Sequence) -> &[Kinematics] {
+        let (i, speed) = match seq {
+            Sequence::Velocity => (0, Some(&self.scene.speed)),
+            Sequence::Linear => (1, None),
+        };
+        self.kinematics[i].get_or_init(|| {
+            let dt = 1.0 / self.scene.fps;
+            let curve = self.scene.curve();
+            sequence_kinematics(curve, self.samples(seq), self.poses(seq), dt, speed, self.scene.max_step())
+        })
+    }
+
+    /// Every run of frames over a limit of the scene, the velocity sequence first; empty when
+    /// the scene has no `limits`.
+    pub fn violations(&self) -> Vec<SequenceViolation> {
+        let Some(lim) = &self.scene.limits else { return Vec::new() };
+        [Sequence::Velocity, Sequence::Linear]
+            .into_iter()
+            .flat_map(|sequence| {
+                violations(lim, self.kinematics(sequence))
+                    .into_iter()
+                    .map(move |violation| SequenceViolation { sequence, violation })
+            })
+            .collect()
     }
 
     /// The arm's poses along `seq`.
