@@ -12,7 +12,7 @@
 //! - eq. (6) v, v̇, s: [`speed`];
 //! - eqs. (7)–(10) the velocity interpolation step: [`sampler`] (`Method::Taylor`);
 //! - eqs. (7)–(8) and the jerk per sample: [`kinematics`]; limits and violations: [`limits`];
-//!   the fastest timing within limits (TOPP): `topp`;
+//!   the fastest timing within limits (TOPP): [`topp`];
 //! - the exact-timing method and the "linear" sequence: [`sampler`];
 //! - whole-curve tracing for display: [`trace`]; surface meshes: [`mesh`];
 //! - the arm (section 2.4): analytic two-bone IK [`ik`], BVH export [`bvh`];
@@ -37,6 +37,7 @@ pub mod scene;
 pub mod solve;
 pub mod speed;
 pub mod surface;
+pub mod topp;
 pub mod trace;
 
 pub use curve::{Curve, Frame};
