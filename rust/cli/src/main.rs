@@ -15,6 +15,10 @@ USAGE:
     velocurve sample SCENE.json [--format json|csv]   both sample sequences (velocity, linear)
     velocurve bvh SCENE.json [--sequence velocity|linear]
                                                       the arm's motion as BVH (default: velocity)
+    velocurve fit SCENE.json [--length L]             the fastest rest-to-rest motion within the
+                                                      scene's \"limits\" over arc length L (default:
+                                                      one loop of a closed curve); prints the scene
+                                                      with the fitted speed and duration
     velocurve validate SCENE.json                     check a scene; prints 'ok' or the error
     velocurve --help                                  this text
 
@@ -51,8 +55,9 @@ fn run(args: &[String]) -> Result<String, Failure> {
     let cmd = args.first().map(String::as_str);
     match cmd {
         None | Some("--help") | Some("-h") | Some("help") => Ok(format!("{HELP}\n")),
-        Some("sample") | Some("validate") | Some("bvh") => {
+        Some("sample") | Some("validate") | Some("bvh") | Some("fit") => {
             let mut path = None;
+            let mut length = None;
             let mut format = "json".to_string();
             let mut sequence = "velocity".to_string();
             let mut it = args[1..].iter();
@@ -71,6 +76,13 @@ fn run(args: &[String]) -> Result<String, Failure> {
                             .cloned()
                             .ok_or_else(|| Failure::Usage("--sequence needs velocity or linear".into()))?
                     }
+                    "--length" if cmd == Some("fit") => {
+                        let l = it.next().ok_or_else(|| Failure::Usage("--length needs a number".into()))?;
+                        let x: f64 = l
+                            .parse()
+                            .map_err(|_| Failure::Usage(format!("--length: expected a number, got '{l}'")))?;
+                        length = Some(x);
+                    }
                     f if f.starts_with("--") => return Err(Failure::Usage(format!("unknown option '{f}'"))),
                     p => {
                         if path.replace(p.to_string()).is_some() {
@@ -87,6 +99,10 @@ fn run(args: &[String]) -> Result<String, Failure> {
             let scene = Scene::from_json_str(&text).map_err(|e| Failure::Input(e.to_string()))?;
             if cmd == Some("validate") {
                 return Ok("ok\n".into());
+            }
+            if cmd == Some("fit") {
+                let fit = scene.fit(length).map_err(|e| Failure::Input(e.to_string()))?;
+                return Ok(format!("{}\n", fit.scene.to_json()));
             }
             let sequence = Sequence::parse(&sequence).ok_or_else(|| {
                 Failure::Usage(format!("--sequence: unknown sequence '{sequence}' (use velocity or linear)"))

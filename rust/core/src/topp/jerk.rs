@@ -201,15 +201,30 @@ impl<'a> Bounds<'a> {
                 Brake::Fail => return false,
                 Brake::Release { j, tau } => {
                     let fin = advance(st, j, tau);
-                    return fin.s <= end * (1.0 + 1e-12) && self.feasible(advance(st, j, 0.5 * tau));
+                    return fin.s <= end * (1.0 + 1e-12) && self.segment(st, j, tau);
                 }
                 Brake::Step(j) => {
                     let nxt = advance(st, j, dt);
-                    st = if self.releases(nxt) { advance(st, j, self.release_time(st, j, dt)) } else { nxt };
+                    let d = if self.releases(nxt) { self.release_time(st, j, dt) } else { dt };
+                    if !self.segment(st, j, d) {
+                        return false;
+                    }
+                    st = advance(st, j, d);
                 }
             }
         }
         false
+    }
+
+    /// Whether the states inside the step from `st` (s⃛ = j for `d`) are within the limits, at
+    /// spacings of at most one grid interval in s (the end state is checked by the caller).
+    fn segment(&self, st: St, j: f64, d: f64) -> bool {
+        let ds = (advance(st, j, d).s - st.s).abs();
+        let m = ((ds / self.ds).ceil() as usize).clamp(1, 64);
+        // Where v peaks inside the step (a = 0), as the speed limits are tightest there.
+        let peak = if j != 0.0 { -st.a / j } else { -1.0 };
+        (peak <= 0.0 || peak >= d || self.feasible(advance(st, j, peak)))
+            && (1..m).all(|k| self.feasible(advance(st, j, d * k as f64 / m as f64)))
     }
 
     /// Whether the release condition a²/(2v) ≥ s⃛_hi (or v ≤ 0) holds at `st`.
@@ -241,17 +256,29 @@ fn greedy(b: &Bounds, dt: f64, end: f64) -> Result<Vec<(f64, f64)>, Error> {
     let mut st = St { s: 0.0, v: 0.0, a: 0.0 };
     let mut steps = Vec::new();
     let mut j_prev = 0.0;
+    let ok = |st: St, j: f64| b.segment(st, j, dt) && b.safe(advance(st, j, dt), dt, end);
     for _ in 0..4 * MAX_KNOTS {
         let g = b.geo(st.s);
-        let (_, jh) = b.jerk(&g, st);
+        let (jl, jh) = b.jerk(&g, st);
+        if jh.is_finite() && ok(st, jh) {
+            steps.push((jh, dt));
+            st = advance(st, jh, dt);
+            j_prev = jh;
+            continue;
+        }
         let jb = match b.brake(st, dt) {
-            // At rest at the start the braking manoeuvre is "stay": move off instead.
-            Brake::Release { .. } if steps.is_empty() => b.jerk(&g, st).0.max(0.0),
+            // At rest (at the start, or after a stop on the way): staying is safe; move off.
+            Brake::Release { tau, .. } if tau == 0.0 => jl.max(0.0),
             Brake::Release { j, tau } => {
-                if tau > 0.0 {
-                    steps.push((j, tau));
+                // Braking releases to rest: at the end of the path the motion is done; before
+                // it, stop here and move off again.
+                steps.push((j, tau));
+                st = advance(st, j, tau);
+                if st.s >= end * (1.0 - 1e-9) {
+                    return Ok(steps);
                 }
-                return Ok(steps);
+                (st.v, st.a) = (0.0, 0.0);
+                continue;
             }
             Brake::Fail => {
                 return Err(Error::at(
@@ -261,38 +288,33 @@ fn greedy(b: &Bounds, dt: f64, end: f64) -> Result<Vec<(f64, f64)>, Error> {
             }
             Brake::Step(j) => j,
         };
-        let ok = |j: f64| b.safe(advance(st, j, dt), dt, end);
-        let j = if jh.is_finite() && ok(jh) {
-            jh
-        } else {
-            let (mut lo, mut hi) = (jb, if jh.is_finite() { jh } else { jb.abs().max(1.0) * 1e6 });
-            if !ok(lo) {
-                // Braking must release within this step: stop the step there.
-                let tau = b.release_time(st, lo, dt);
-                steps.push((lo, tau));
-                st = advance(st, lo, tau);
-                continue;
+        let (mut lo, mut hi) = (jb, if jh.is_finite() { jh } else { jb.abs().max(1.0) * 1e6 });
+        if !ok(st, lo) {
+            // Braking must release within this step: end the step there.
+            let tau = b.release_time(st, lo, dt);
+            let tau = if tau > 1e-9 * dt { tau } else { dt };
+            steps.push((lo, tau));
+            st = advance(st, lo, tau);
+            continue;
+        }
+        if j_prev > lo && j_prev < hi {
+            if ok(st, j_prev) {
+                lo = j_prev;
+            } else {
+                hi = j_prev;
             }
-            if j_prev > lo && j_prev < hi {
-                if ok(j_prev) {
-                    lo = j_prev;
-                } else {
-                    hi = j_prev;
-                }
+        }
+        for _ in 0..BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            if ok(st, mid) {
+                lo = mid;
+            } else {
+                hi = mid;
             }
-            for _ in 0..BISECTIONS {
-                let mid = 0.5 * (lo + hi);
-                if ok(mid) {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            lo
-        };
-        steps.push((j, dt));
-        st = advance(st, j, dt);
-        j_prev = j;
+        }
+        steps.push((lo, dt));
+        st = advance(st, lo, dt);
+        j_prev = lo;
     }
     Err(Error::at("limits", "the jerk fit did not come to rest within its step budget"))
 }
@@ -346,11 +368,14 @@ pub(super) fn fit(grid: &PathGrid, eff: &Limits, lim: &Limits) -> Result<(Motion
     Ok((Motion { speed, duration, sdot, worst }, phase))
 }
 
-/// The stored profile's states at every step's start, midpoint and three-quarter point.
+/// The stored profile's states at every step's start, quarter points and the peak of v (where
+/// v̇, linear on a step, crosses 0).
 fn b_check(b: &Bounds, speed: &SpeedProfile, t: &[f64]) -> Vec<crate::Kinematics> {
-    let mut out = Vec::with_capacity(3 * t.len());
+    let mut out = Vec::with_capacity(5 * t.len());
     for w in t.windows(2) {
-        for f in [0.0, 0.25, 0.5, 0.75] {
+        let (a0, a1) = (speed.vdot(w[0]), speed.vdot(w[1] - 1e-12 * (w[1] - w[0])));
+        let peak = if (a0 > 0.0) != (a1 > 0.0) { a0 / (a0 - a1) } else { 0.0 };
+        for f in [0.0, 0.25, 0.5, 0.75, peak] {
             let tt = w[0] + f * (w[1] - w[0]);
             let e = speed.eval(tt);
             let g = b.geo(e.s);
