@@ -32,6 +32,11 @@ use glam::DVec3;
 
 /// Target number of time steps (knots − 1 ≤ 999 with room for the partial steps).
 pub const STEPS: usize = 900;
+/// A stop this close to the end (relative) ends the motion; the speeds are then scaled by
+/// L/s_end to land exactly (and checked like the rest).
+const END_GAP: f64 = 1e-6;
+/// The relative margin inside every limit the greedy keeps (see [`fit`]).
+pub const JERK_MARGIN: f64 = 1e-4;
 /// Bisection iterations on s⃛ per step.
 const BISECTIONS: usize = 28;
 
@@ -56,6 +61,8 @@ struct Bounds<'a> {
     pts: &'a [PathPoint],
     ds: f64,
     lim: Limits,
+    /// Whether joint limits are set (else the joint derivatives are not interpolated).
+    joints: bool,
 }
 
 enum Brake {
@@ -85,9 +92,11 @@ impl<'a> Bounds<'a> {
         g.k = herm(a.k, a.c, b.k, b.c);
         g.c = herm(a.c, a.dc, b.c, b.dc);
         g.dc = a.dc.lerp(b.dc, f);
-        for j in 0..9 {
-            g.dtheta[j] = lerp(a.dtheta[j], b.dtheta[j]);
-            g.ddtheta[j] = lerp(a.ddtheta[j], b.ddtheta[j]);
+        if self.joints {
+            for j in 0..9 {
+                g.dtheta[j] = lerp(a.dtheta[j], b.dtheta[j]);
+                g.ddtheta[j] = lerp(a.ddtheta[j], b.ddtheta[j]);
+            }
         }
         g
     }
@@ -128,6 +137,27 @@ impl<'a> Bounds<'a> {
             lo = lo.max(-m);
             hi = hi.min(m);
         }
+        if let Some(jm) = l.jerk {
+            // The jerk's part across k, |3va c + v³ dc⊥| ≤ J, is a quadratic condition on a.
+            let d = g.dc - g.dc.dot(g.k) * g.k;
+            let (qa, qb, qc) = (
+                9.0 * v2 * g.c.length_squared(),
+                6.0 * v2 * v2 * g.c.dot(d),
+                v2 * v2 * v2 * d.length_squared() - jm * jm,
+            );
+            if qa > 1e-300 {
+                let disc = qb * qb - 4.0 * qa * qc;
+                if disc >= 0.0 {
+                    let r = disc.sqrt();
+                    lo = lo.max((-qb - r) / (2.0 * qa));
+                    hi = hi.min((-qb + r) / (2.0 * qa));
+                } else {
+                    lo = f64::INFINITY;
+                }
+            } else if qc > 0.0 {
+                lo = f64::INFINITY;
+            }
+        }
         if let Some(v) = l.speed {
             cap = cap.min(v);
         }
@@ -160,34 +190,62 @@ impl<'a> Bounds<'a> {
         (-wk - m, -wk + m)
     }
 
+    /// The s⃛ admissible over a whole step of `dt` from `st`: the bounds at the start intersected
+    /// with those at the end each bound leads to, a hair inside.
+    fn jerk_range(&self, st: St, dt: f64) -> (f64, f64) {
+        let (jl, jh) = self.jerk(&self.geo(st.s), st);
+        if !(jl <= jh) || !jh.is_finite() {
+            return (jl, jh);
+        }
+        let at = |j: f64| {
+            let e = advance(st, j, dt);
+            self.jerk(&self.geo(e.s), St { v: e.v.max(0.0), ..e })
+        };
+        let (lo, hi) = (jl.max(at(jl).0), jh.min(at(jh).1));
+        let m = 1e-6 * (hi - lo).abs();
+        (lo + m, hi - m)
+    }
+
     /// Whether the state is within every limit (with a relative tolerance of 1e-12).
     fn feasible(&self, st: St) -> bool {
         let g = self.geo(st.s);
         let (cap, lo, hi) = self.accel(&g, st.v);
-        let tol = 1e-12 * (1.0 + st.a.abs());
+        let tol = 1e-9 * (1.0 + st.a.abs());
         let (jl, jh) = self.jerk(&g, st);
-        st.v <= cap * (1.0 + 1e-12) && st.a >= lo - tol && st.a <= hi + tol && jl <= jh
+        st.v >= -1e-12 && st.v <= cap * (1.0 + 1e-12) && st.a >= lo - tol && st.a <= hi + tol && jl <= jh
     }
 
     /// The braking manoeuvre's control at `st` (see the module docs).
     fn brake(&self, st: St, dt: f64) -> Brake {
         let g = self.geo(st.s);
         let (_, lo, hi) = self.accel(&g, st.v);
-        let (jl, jh) = self.jerk(&g, st);
-        if lo > hi || jl > jh {
+        if st.v <= 0.0 {
+            return Brake::Release { j: 0.0, tau: 0.0 };
+        }
+        let (jl0, jh0) = self.jerk(&g, st);
+        if lo > hi || jl0 > jh0 {
             return Brake::Fail;
         }
-        if st.a < 0.0 && st.a * st.a >= 2.0 * jh * st.v {
-            let j = if st.v > 0.0 { st.a * st.a / (2.0 * st.v) } else { jh };
+        if st.a < 0.0 && st.a * st.a >= 2.0 * jh0 * st.v {
+            let jh = jh0;
+            let j = st.a * st.a / (2.0 * st.v);
             if j > jh * (1.0 + 1e-9) {
                 return Brake::Fail;
             }
             return Brake::Release { j, tau: -st.a / j };
         }
-        if st.v <= 0.0 && st.a >= 0.0 {
-            return Brake::Release { j: 0.0, tau: 0.0 };
+        // Aim at the lowest a of the step's end as well as its start (a bound that rises along
+        // the step must not be crossed), a hair inside the interval.
+        let aim = |lo: f64, hi: f64| lo + 1e-4 * (hi - lo).min(1.0 + lo.abs());
+        let (jl, jh) = self.jerk_range(st, dt);
+        if jl > jh {
+            return Brake::Fail;
         }
-        Brake::Step(((lo - st.a) / dt).clamp(jl, jh))
+        let j0 = ((aim(lo, hi) - st.a) / dt).clamp(jl, jh);
+        let end = advance(st, j0, dt);
+        let (_, lo1, hi1) = self.accel(&self.geo(end.s), end.v.max(0.0));
+        let target = if lo1 <= hi1 { aim(lo, hi).max(aim(lo1, hi1)) } else { aim(lo, hi) };
+        Brake::Step(((target - st.a) / dt).clamp(jl, jh))
     }
 
     /// Whether braking from `st` keeps every limit and rests by `end`.
@@ -216,15 +274,25 @@ impl<'a> Bounds<'a> {
         false
     }
 
-    /// Whether the states inside the step from `st` (s⃛ = j for `d`) are within the limits, at
-    /// spacings of at most one grid interval in s (the end state is checked by the caller).
+    /// Whether the states inside the step from `st` (s⃛ = j for `d`) are within the limits, s⃛
+    /// included, at spacings of at most one grid interval in s and at the peak of v (the end
+    /// state is checked by the caller).
     fn segment(&self, st: St, j: f64, d: f64) -> bool {
         let ds = (advance(st, j, d).s - st.s).abs();
-        let m = ((ds / self.ds).ceil() as usize).clamp(1, 64);
-        // Where v peaks inside the step (a = 0), as the speed limits are tightest there.
+        let m = ((ds / self.ds).ceil() as usize).clamp(1, 256);
+        let jerk_ok = |x: St| {
+            let (jl, jh) = self.jerk(&self.geo(x.s), x);
+            let tol = 1e-6 * (1.0 + j.abs());
+            j >= jl - tol && j <= jh + tol
+        };
+        let inside = |f: f64| {
+            let x = advance(st, j, f);
+            self.feasible(x) && jerk_ok(x)
+        };
         let peak = if j != 0.0 { -st.a / j } else { -1.0 };
-        (peak <= 0.0 || peak >= d || self.feasible(advance(st, j, peak)))
-            && (1..m).all(|k| self.feasible(advance(st, j, d * k as f64 / m as f64)))
+        jerk_ok(st)
+            && (peak <= 0.0 || peak >= d || inside(peak))
+            && (1..m).all(|k| inside(d * k as f64 / m as f64))
     }
 
     /// Whether the release condition a²/(2v) ≥ s⃛_hi (or v ≤ 0) holds at `st`.
@@ -258,26 +326,31 @@ fn greedy(b: &Bounds, dt: f64, end: f64) -> Result<Vec<(f64, f64)>, Error> {
     let mut j_prev = 0.0;
     let ok = |st: St, j: f64| b.segment(st, j, dt) && b.safe(advance(st, j, dt), dt, end);
     for _ in 0..4 * MAX_KNOTS {
-        let g = b.geo(st.s);
-        let (jl, jh) = b.jerk(&g, st);
-        if jh.is_finite() && ok(st, jh) {
+        let (jl, jh) = b.jerk_range(st, dt);
+        if jh.is_finite() && jl <= jh && ok(st, jh) {
             steps.push((jh, dt));
             st = advance(st, jh, dt);
             j_prev = jh;
             continue;
         }
         let jb = match b.brake(st, dt) {
-            // At rest (at the start, or after a stop on the way): staying is safe; move off.
-            Brake::Release { tau, .. } if tau == 0.0 => jl.max(0.0),
+            // At rest: done at the end; at the start, or after a stop on the way, staying is
+            // safe, so move off.
+            Brake::Release { tau: 0.0, .. } => {
+                if !steps.is_empty() && st.s >= end * (1.0 - END_GAP) {
+                    return Ok(steps);
+                }
+                jl.max(0.0)
+            }
             Brake::Release { j, tau } => {
                 // Braking releases to rest: at the end of the path the motion is done; before
                 // it, stop here and move off again.
                 steps.push((j, tau));
                 st = advance(st, j, tau);
-                if st.s >= end * (1.0 - 1e-9) {
+                (st.v, st.a) = (0.0, 0.0);
+                if st.s >= end * (1.0 - END_GAP) {
                     return Ok(steps);
                 }
-                (st.v, st.a) = (0.0, 0.0);
                 continue;
             }
             Brake::Fail => {
@@ -326,7 +399,23 @@ pub(super) fn fit(grid: &PathGrid, eff: &Limits, lim: &Limits) -> Result<(Motion
     let second_lim = Limits { jerk: None, ..*eff };
     let prof = second::solve(&nodes, &second_lim)?;
     let t2 = prof.t[prof.t.len() - 1];
-    let b = Bounds { pts: &grid.points, ds: grid.points[1].s - grid.points[0].s, lim: *eff };
+    let joints = eff.joint_speed.is_some() || eff.joint_acceleration.is_some();
+    // The greedy works inside every limit: its own checks (at step ends, at grid spacing inside
+    // steps) and the final check differ by about δ²·(the limit's second derivative along s) —
+    // 1e-5 relative, measured, where a curvature-dependent cap is tracked. JERK_MARGIN for the
+    // limits that do not depend on the geometry's variation (speed, tangential, jerk), ten times
+    // that for the others.
+    let mut inner = *eff;
+    for kind in crate::limits::LimitKind::ALL {
+        use crate::limits::LimitKind::{Jerk, Speed, TangentialAcceleration};
+        let m = if matches!(kind, Speed | TangentialAcceleration | Jerk) {
+            JERK_MARGIN
+        } else {
+            10.0 * JERK_MARGIN
+        };
+        inner = inner.scaled(kind, 1.0 - m);
+    }
+    let b = Bounds { pts: &grid.points, ds: grid.points[1].s - grid.points[0].s, lim: inner, joints };
     let end = grid.length;
     let mut dt = 1.1 * t2 / STEPS as f64;
     let mut steps = greedy(&b, dt, end)?;
@@ -353,6 +442,7 @@ pub(super) fn fit(grid: &PathGrid, eff: &Limits, lim: &Limits) -> Result<(Motion
     v.iter_mut().for_each(|x| *x *= f);
     a.iter_mut().for_each(|x| *x *= f);
     (v[n], a[n]) = (0.0, 0.0);
+    // A slope kb_knots cannot write (flat v with a non-zero slope) shows in the check below.
     let (knots, _) = kb_knots(&t, &v, &a);
     let speed = SpeedProfile::new(Interp::KochanekBartels, knots)?;
     let duration = t[n];
@@ -368,14 +458,17 @@ pub(super) fn fit(grid: &PathGrid, eff: &Limits, lim: &Limits) -> Result<(Motion
     Ok((Motion { speed, duration, sdot, worst }, phase))
 }
 
-/// The stored profile's states at every step's start, quarter points and the peak of v (where
-/// v̇, linear on a step, crosses 0).
+/// The stored profile's states at every step's start, at quarter steps (at most one grid
+/// interval apart) and at the peak of v (where v̇, linear on a step, crosses 0).
 fn b_check(b: &Bounds, speed: &SpeedProfile, t: &[f64]) -> Vec<crate::Kinematics> {
     let mut out = Vec::with_capacity(5 * t.len());
     for w in t.windows(2) {
         let (a0, a1) = (speed.vdot(w[0]), speed.vdot(w[1] - 1e-12 * (w[1] - w[0])));
         let peak = if (a0 > 0.0) != (a1 > 0.0) { a0 / (a0 - a1) } else { 0.0 };
-        for f in [0.0, 0.25, 0.5, 0.75, peak] {
+        // Quarter steps, or closer on long steps (the final release): at most one grid interval.
+        let ds = (speed.s(w[1]) - speed.s(w[0])).abs();
+        let m = ((ds / b.ds).ceil() as usize).clamp(4, 256);
+        for f in (0..m).map(|i| i as f64 / m as f64).chain([peak]) {
             let tt = w[0] + f * (w[1] - w[0]);
             let e = speed.eval(tt);
             let g = b.geo(e.s);

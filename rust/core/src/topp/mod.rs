@@ -19,8 +19,8 @@
 //!    `kochanek-bartels` profile whose tension and bias at each knot make its tangent v̇(tᵢ)
 //!    ([`knots`]).
 //! 4. Check and repeat: the motion is evaluated between the grid points too (the odd points of
-//!    step 1; for jerk, at step midpoints); each limit exceeded there by a factor r > 1 is
-//!    lowered by r and the fit is redone (at most [`MAX_REFITS`] times), so the stored motion
+//!    step 1; for jerk, at quarter steps); each limit exceeded there by a factor r > 1 is
+//!    lowered by r³ and the fit is redone (at most [`MAX_REFITS`] times), so the stored motion
 //!    honours the limits everywhere, not just on the grid.
 //!
 //! # Why not the `copp` crate
@@ -170,7 +170,8 @@ pub fn fit(scene: &Scene, length: Option<f64>, opts: &FitOptions) -> Result<Fit,
             break;
         }
         for (kind, r) in over {
-            let f = 1.0 / (r * (1.0 + 1e-9));
+            // Three times the excess: where it lands moves from one fit to the next.
+            let f = 1.0 / (r * r * r * (1.0 + 1e-9));
             eff = eff.scaled(kind, f);
             match margins.iter_mut().find(|m| m.0 == kind) {
                 Some(m) => m.1 *= f,
