@@ -20,6 +20,8 @@
 //! | `mesh_64`, `mesh_128` | one surface (g) meshed at 64³ / 128³ cells ([`Mesher`]) |
 //! | `ik` | the arm solved for both sequences ([`solve_sequence`]) |
 //! | `full_64`, `full_96` | a full recompute after a parameter change, as the page's worker does it: parse and validate the scene, sample both sequences, the method-error readout, the arm for both, both surfaces meshed, the curve traced (`trace_scene`) |
+//! | `fit_second` | [`crate::topp::fit`] of a 10-unit loop ([`FIT_SCENE`]: an ellipse, cylinder ∩ tilted plane) with every second-order limit (speed, tangential, normal, \|p̈\|, per axis, joints) |
+//! | `fit_jerk` | the same with `jerk` as well (the third-order method) |
 
 use crate::curve::Curve;
 use crate::expr::{Expr, Jet2};
@@ -30,6 +32,7 @@ use crate::sampler::{
 };
 use crate::scene::Scene;
 use crate::solve::Which;
+use crate::topp::FitOptions;
 use crate::Error;
 use glam::DVec3;
 use serde_json::json;
@@ -51,6 +54,22 @@ pub fn scene_json(fps: f64, duration: f64, r: f64) -> String {
     v.to_string()
 }
 
+/// The fit kernels' scene: the cylinder x²/4 + y² = 1 cut by the plane z = 0.3x, a loop of
+/// arc length 10.005, with every second-order limit ([`fit_scene`] adds `jerk`).
+pub const FIT_SCENE: &str = r#"{"surfaces": {"g": "x^2/4 + y^2 - 1", "q": "z - 0.3*x"}, "start": [2, 0, 0.6],
+ "speed": {"knots": [[0, 1], [1, 1]]}, "bounds": [[-2.5, -1.5, -1], [2.5, 1.5, 1]],
+ "limits": {"speed": 1.5, "tangential_acceleration": 2, "normal_acceleration": 1, "acceleration": 2.5,
+  "axis_speed": [1, 0.8, 1], "axis_acceleration": [1.5, 1, 1], "joint_speed": 120, "joint_acceleration": 600}}"#;
+
+/// [`FIT_SCENE`], with `"jerk": 10` when `jerk`.
+pub fn fit_scene(jerk: bool) -> Result<Scene, Error> {
+    let mut v: serde_json::Value = serde_json::from_str(FIT_SCENE).expect("the fit scene is JSON");
+    if jerk {
+        v["limits"]["jerk"] = json!(10);
+    }
+    Scene::from_value(&v)
+}
+
 /// Problem sizes of one benchmark run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sizes {
@@ -64,13 +83,29 @@ pub struct Sizes {
     /// Frames per second and duration of the sequences (fps · duration frames).
     pub fps: f64,
     pub duration: f64,
+    /// Grid intervals and jerk time steps of the fit kernels ([`FitOptions`]).
+    pub fit: FitOptions,
 }
 
 impl Sizes {
     /// The sizes of the real benchmark.
-    pub const FULL: Sizes = Sizes { lattice: 47, mesh: [64, 128], full: [64, 96], fps: 60.0, duration: 4.0 };
+    pub const FULL: Sizes = Sizes {
+        lattice: 47,
+        mesh: [64, 128],
+        full: [64, 96],
+        fps: 60.0,
+        duration: 4.0,
+        fit: FitOptions { intervals: crate::topp::DEFAULT_INTERVALS, steps: crate::topp::jerk::STEPS },
+    };
     /// Tiny sizes for the smoke test (every kernel runs, in milliseconds).
-    pub const SMOKE: Sizes = Sizes { lattice: 8, mesh: [8, 12], full: [8, 10], fps: 10.0, duration: 1.0 };
+    pub const SMOKE: Sizes = Sizes {
+        lattice: 8,
+        mesh: [8, 12],
+        full: [8, 10],
+        fps: 10.0,
+        duration: 1.0,
+        fit: FitOptions { intervals: 40, steps: 40 },
+    };
 }
 
 /// One kernel: its name, the unit it is timed per and how many units one run handles.
@@ -102,6 +137,8 @@ pub struct Bench {
     lin_targets: Vec<FrameTarget>,
     arm: ArmConfig,
     ik_targets: [Vec<Target>; 2],
+    /// [`FIT_SCENE`] without and with `jerk`.
+    fit_scenes: [Scene; 2],
 }
 
 /// A finite checksum of a point (NaN would make every later sum NaN; keep it visible instead).
@@ -158,6 +195,7 @@ impl Bench {
             lin_targets,
             arm: solution.arm.config.clone(),
             ik_targets,
+            fit_scenes: [fit_scene(false)?, fit_scene(true)?],
         })
     }
 
@@ -179,6 +217,8 @@ impl Bench {
             k("ik", "frame", 2 * frames, frames as u32),
             k("full_64", "recompute", 1, f0),
             k("full_96", "recompute", 1, f1),
+            k("fit_second", "fit", 1, self.sizes.fit.intervals as u32),
+            k("fit_jerk", "fit", 1, self.sizes.fit.steps as u32),
         ]
     }
 
@@ -225,6 +265,8 @@ impl Bench {
             "ik" => Ok(self.ik()),
             "full_64" => self.full(self.sizes.full[0]),
             "full_96" => self.full(self.sizes.full[1]),
+            "fit_second" => self.fit(0),
+            "fit_jerk" => self.fit(1),
             _ => Err(Error::new(format!("unknown kernel '{name}'"))),
         }
     }
@@ -292,6 +334,12 @@ impl Bench {
             }
         }
         sum
+    }
+
+    /// Fit [`FIT_SCENE`] (`which` 1: with jerk); the checksum is the duration plus the knots.
+    fn fit(&self, which: usize) -> Result<f64, Error> {
+        let f = crate::topp::fit(&self.fit_scenes[which], None, &self.sizes.fit)?;
+        Ok(f.duration + f.scene.speed.knots().iter().map(|k| k.t + k.v).sum::<f64>())
     }
 
     /// Vertex and triangle counts of the g mesh at the first mesh resolution (a cross-check for

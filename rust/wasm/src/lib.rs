@@ -16,6 +16,22 @@
 //! the normalised scene and the arm configuration come out as plain JS objects ([`to_js`]),
 //! errors as `Error` objects whose `field` property names the scene field (when there is one).
 //! Call `free()` on handles that are no longer needed.
+//!
+//! # Kinematics, limits and the fastest timing (issue 12)
+//! ```js
+//! b.kinematics(Sequence.Velocity);   // Float64Array, KinematicsField.Stride numbers per frame
+//! b.violations();                    // Float64Array, ViolationField.Stride numbers per run of
+//!                                    // frames over a limit (both sequences; empty without limits)
+//! const f = core.fit(sceneJson);     // Fitted; throws an Error with .field (limits, limits.jerk,
+//! const f = core.fit(sceneJson, 12); //   length, …); the length defaults to one loop
+//! f.scene();                         // the fitted scene, a plain object in the scene file's form
+//! f.duration; f.length; f.jerk;      // seconds, arc length, whether jerk (third order) was fitted
+//! f.phasePlane();                    // Float64Array, PhaseField.Stride numbers per grid point
+//! ```
+//! [`Bundle::kinematics`] is computed on its first call per sequence (two frame evaluations per
+//! sample for dc/ds) and kept; [`Velocurve::fit`] is the slow call (tens of milliseconds for
+//! second-order limits, up to about a second with `jerk`): run it in the worker. A fitted
+//! scene is an ordinary scene: pass `JSON.stringify(f.scene())` to `solve`.
 
 #[cfg(feature = "bench")]
 mod bench;
@@ -27,7 +43,8 @@ use std::rc::Rc;
 use velocurve_core::sampler::Sample;
 use velocurve_core::sampler::{taylor_terms, Method as CoreMethod};
 use velocurve_core::solve::Which;
-use velocurve_core::{Mesh, Mesher, Scene, Sequence as CoreSequence, Solution};
+use velocurve_core::topp::Fit;
+use velocurve_core::{LimitKind, Mesh, Mesher, Scene, Sequence as CoreSequence, Solution};
 use wasm_bindgen::prelude::*;
 
 /// Which sample sequence.
@@ -57,6 +74,13 @@ pub enum Method {
     Taylor = 1,
     TaylorProjected = 2,
 }
+
+/// [`Limit`]'s numbers are [`LimitKind`]'s.
+const _: () = {
+    assert!(Limit::Jerk as u8 == LimitKind::Jerk as u8);
+    assert!(Limit::JointAcceleration as u8 == LimitKind::JointAcceleration as u8);
+    assert!(Limit::AxisSpeed as u8 == LimitKind::AxisSpeed as u8);
+};
 
 impl From<CoreMethod> for Method {
     fn from(m: CoreMethod) -> Self {
@@ -136,6 +160,70 @@ pub enum SingularField {
     Stride = 5,
 }
 
+/// Offsets into [`Bundle::kinematics`], per frame (see `velocurve_core::kinematics`):
+/// velocity ṗ = v k, acceleration p̈ = v̇ k + v² c and jerk d³p/dt³ (xyz each, i.e. per axis),
+/// a_t = v̇, a_n = v²|c|, |p̈|, |jerk|, |ṗ|, then the 9 joint channels' angles (degrees,
+/// unwrapped), rates (deg/s) and accelerations (deg/s²), each 3 joints × the BVH channels.
+#[wasm_bindgen]
+#[derive(Clone, Copy, Debug)]
+pub enum KinematicsField {
+    Velocity = 0,
+    Acceleration = 3,
+    Jerk = 6,
+    At = 9,
+    An = 10,
+    AccelerationNorm = 11,
+    JerkNorm = 12,
+    Speed = 13,
+    JointAngle = 14,
+    JointRate = 23,
+    JointAcc = 32,
+    Stride = 41,
+}
+
+/// A kind of limit (the scene's `limits` keys), as numbered in [`ViolationField::Limit`].
+#[wasm_bindgen]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Limit {
+    Speed = 0,
+    TangentialAcceleration = 1,
+    NormalAcceleration = 2,
+    Acceleration = 3,
+    Jerk = 4,
+    AxisSpeed = 5,
+    AxisAcceleration = 6,
+    JointSpeed = 7,
+    JointAcceleration = 8,
+}
+
+/// Offsets into [`Bundle::violations`], per run of consecutive frames over one limit: the
+/// [`Sequence`], the [`Limit`], the first and last frame, the largest value (for per-axis and
+/// joint limits: the worst component's, in its own units) and the largest value / limit.
+#[wasm_bindgen]
+#[derive(Clone, Copy, Debug)]
+pub enum ViolationField {
+    Sequence = 0,
+    Limit = 1,
+    FirstFrame = 2,
+    LastFrame = 3,
+    Max = 4,
+    MaxRatio = 5,
+    Stride = 6,
+}
+
+/// Offsets into [`Fitted::phase_plane`], per grid point: s, the maximum velocity curve
+/// ṡ_max(s) (each point's limits alone), the controllable ṡ (the fastest from which rest at the
+/// end is reachable, second order) and the fitted ṡ(s).
+#[wasm_bindgen]
+#[derive(Clone, Copy, Debug)]
+pub enum PhaseField {
+    S = 0,
+    SdotMax = 1,
+    SdotControllable = 2,
+    Sdot = 3,
+    Stride = 4,
+}
+
 /// The handle: the last solution (so that a speed edit reuses its trace) and the last meshes
 /// with their key.
 #[wasm_bindgen]
@@ -173,6 +261,15 @@ impl Velocurve {
         let sol = Rc::new(scene.solve_reusing(self.last.as_deref()).map_err(|e| js_error(&e))?);
         self.last = Some(sol.clone());
         Ok(Bundle { sol })
+    }
+
+    /// The fastest rest-to-rest timing within the scene's `limits` over arc length `length`
+    /// (default: one loop of the start's closed component): `velocurve fit`. Throws an `Error`
+    /// with `field` (`limits`, `limits.jerk`, `length`, …) on bad input.
+    pub fn fit(&mut self, json: &str, length: Option<f64>) -> Result<Fitted, JsValue> {
+        let scene = Scene::from_json_str(json).map_err(|e| js_error(&e))?;
+        let fit = scene.fit(length).map_err(|e| js_error(&e))?;
+        Ok(Fitted { fit })
     }
 
     /// Both surfaces of the last solution, meshed over its box at its resolution; cached by
@@ -385,6 +482,61 @@ impl Bundle {
         self.sol.to_csv()
     }
 
+    /// The kinematics of `seq`'s frames in the [`KinematicsField`] layout (computed on the
+    /// first call per sequence).
+    pub fn kinematics(&self, seq: Sequence) -> Float64Array {
+        let kin = self.sol.kinematics(seq.into());
+        let mut v = Vec::with_capacity(KinematicsField::Stride as usize * kin.len());
+        for k in kin {
+            for x in [k.velocity, k.acceleration, k.jerk] {
+                v.extend_from_slice(&x.to_array());
+            }
+            v.extend_from_slice(&[
+                k.a_t,
+                k.a_n,
+                k.acceleration.length(),
+                k.jerk.length(),
+                k.velocity.length(),
+            ]);
+            for a in [&k.joint_angle, &k.joint_rate, &k.joint_acc] {
+                v.extend_from_slice(a);
+            }
+        }
+        Float64Array::from(&v[..])
+    }
+
+    /// Every run of frames over a limit of the scene, both sequences, [`ViolationField`]
+    /// layout; empty when the scene has no `limits`.
+    pub fn violations(&self) -> Float64Array {
+        let v: Vec<f64> = self
+            .sol
+            .violations()
+            .iter()
+            .flat_map(|sv| {
+                let seq = match sv.sequence {
+                    CoreSequence::Velocity => Sequence::Velocity,
+                    CoreSequence::Linear => Sequence::Linear,
+                };
+                let w = sv.violation;
+                [
+                    seq as u8 as f64,
+                    w.limit as u8 as f64,
+                    w.first_frame as f64,
+                    w.last_frame as f64,
+                    w.max,
+                    w.max_ratio,
+                ]
+            })
+            .collect();
+        Float64Array::from(&v[..])
+    }
+
+    /// Whether the scene has `limits`.
+    #[wasm_bindgen(getter, js_name = hasLimits)]
+    pub fn has_limits(&self) -> bool {
+        self.sol.scene.limits.is_some()
+    }
+
     /// Counted work of the solve (see `SolveStats`): expressions compiled, Hessian evaluations
     /// while sampling, accepted substeps, eq. (10) steps, and whether the trace was reused —
     /// `[compiles, samplingHessians, substeps, eq10Steps, traceHessians, traceReused]`.
@@ -398,6 +550,51 @@ impl Bundle {
             s.trace_hessians as f64,
             f64::from(u8::from(s.trace_reused)),
         ];
+        Float64Array::from(&v[..])
+    }
+}
+
+/// A fitted scene ([`Velocurve::fit`]).
+#[wasm_bindgen]
+pub struct Fitted {
+    fit: Fit,
+}
+
+#[wasm_bindgen]
+impl Fitted {
+    /// The fitted scene (the input with its `speed` and `duration` replaced), a plain object
+    /// in the scene file's form.
+    pub fn scene(&self) -> JsValue {
+        to_js(&self.fit.scene.to_json())
+    }
+
+    /// The fitted motion's duration, s.
+    #[wasm_bindgen(getter)]
+    pub fn duration(&self) -> f64 {
+        self.fit.duration
+    }
+
+    /// The arc length fitted.
+    #[wasm_bindgen(getter)]
+    pub fn length(&self) -> f64 {
+        self.fit.length
+    }
+
+    /// Whether the scene limits jerk (the third-order method was used).
+    #[wasm_bindgen(getter)]
+    pub fn jerk(&self) -> bool {
+        self.fit.jerk
+    }
+
+    /// The phase plane at the grid points, [`PhaseField`] layout.
+    #[wasm_bindgen(js_name = phasePlane)]
+    pub fn phase_plane(&self) -> Float64Array {
+        let p = &self.fit.phase;
+        let v: Vec<f64> = (0..p.s.len())
+            .flat_map(|i| {
+                [p.s[i], p.sdot_max[i], p.sdot_controllable[i], p.sdot.get(i).copied().unwrap_or(f64::NAN)]
+            })
+            .collect();
         Float64Array::from(&v[..])
     }
 }

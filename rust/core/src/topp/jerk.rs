@@ -394,7 +394,12 @@ fn greedy(b: &Bounds, dt: f64, end: f64) -> Result<Vec<(f64, f64)>, Error> {
 
 /// The jerk-limited fit: time steps from the second-order duration, the greedy, the knots, and
 /// the check at step midpoints and ends against `lim`.
-pub(super) fn fit(grid: &PathGrid, eff: &Limits, lim: &Limits) -> Result<(Motion, PhasePlane), Error> {
+pub(super) fn fit(
+    grid: &PathGrid,
+    eff: &Limits,
+    lim: &Limits,
+    target: usize,
+) -> Result<(Motion, PhasePlane), Error> {
     let nodes: Vec<PathPoint> = grid.points.iter().step_by(2).copied().collect();
     let second_lim = Limits { jerk: None, ..*eff };
     let prof = second::solve(&nodes, &second_lim)?;
@@ -417,10 +422,10 @@ pub(super) fn fit(grid: &PathGrid, eff: &Limits, lim: &Limits) -> Result<(Motion
     }
     let b = Bounds { pts: &grid.points, ds: grid.points[1].s - grid.points[0].s, lim: inner, joints };
     let end = grid.length;
-    let mut dt = 1.1 * t2 / STEPS as f64;
+    let mut dt = 1.1 * t2 / target as f64;
     let mut steps = greedy(&b, dt, end)?;
     if steps.len() >= MAX_KNOTS {
-        dt *= steps.len() as f64 / (STEPS as f64 * 0.95);
+        dt *= steps.len() as f64 / (target as f64 * 0.95);
         steps = greedy(&b, dt, end)?;
         if steps.len() >= MAX_KNOTS {
             return Err(Error::at("limits", "the jerk fit needs more than 1000 knots"));

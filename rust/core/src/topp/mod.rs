@@ -34,7 +34,7 @@
 //! virtual axes and conservative polytopes. So the fit is ours: TOPP-RA needs only closed-form
 //! intervals for these constraint types, and the jerk method a bisection on one number per step.
 
-mod jerk;
+pub mod jerk;
 mod knots;
 pub mod path;
 pub mod second;
@@ -58,11 +58,13 @@ pub const MAX_REFITS: usize = 6;
 pub struct FitOptions {
     /// Grid intervals N (2 to [`DEFAULT_INTERVALS`]).
     pub intervals: usize,
+    /// Target number of time steps of the jerk fit (10 to [`jerk::STEPS`]).
+    pub steps: usize,
 }
 
 impl Default for FitOptions {
     fn default() -> Self {
-        FitOptions { intervals: DEFAULT_INTERVALS }
+        FitOptions { intervals: DEFAULT_INTERVALS, steps: jerk::STEPS }
     }
 }
 
@@ -161,8 +163,11 @@ pub fn fit(scene: &Scene, length: Option<f64>, opts: &FitOptions) -> Result<Fit,
     let mut margins: Vec<(LimitKind, f64)> = Vec::new();
     let mut last = None;
     for _ in 0..=MAX_REFITS {
-        let (motion, phase) =
-            if jerk { jerk::fit(&grid, &eff, &lim)? } else { fit_second(&grid, &eff, &lim)? };
+        let (motion, phase) = if jerk {
+            jerk::fit(&grid, &eff, &lim, opts.steps.clamp(10, jerk::STEPS))?
+        } else {
+            fit_second(&grid, &eff, &lim)?
+        };
         let over: Vec<(LimitKind, f64)> =
             motion.worst.iter().copied().filter(|w| w.1 > 1.0 + 1e-12).collect();
         last = Some((motion, phase));
