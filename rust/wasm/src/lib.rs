@@ -29,9 +29,16 @@
 //! f.phasePlane();                    // Float64Array, PhaseField.Stride numbers per grid point
 //! ```
 //! [`Bundle::kinematics`] is computed on its first call per sequence (two frame evaluations per
-//! sample for dc/ds) and kept; [`Velocurve::fit`] is the slow call (tens of milliseconds for
+//! sample for dc/ds) and kept; `Velocurve.fit` is the slow call (tens of milliseconds for
 //! second-order limits, up to about a second with `jerk`): run it in the worker. A fitted
 //! scene is an ordinary scene: pass `JSON.stringify(f.scene())` to `solve`.
+//!
+//! `fit` and `Fitted` exist only with the cargo feature `fit`, which the page's main module
+//! leaves out: measured (wasm-opt -O3, gzip -9) 142,670 bytes before issue 12, 150,594 with the
+//! kinematics and violations getters (main module), 167,621 with `fit` as well. Build the fit
+//! module beside it (`wasm-pack build rust/wasm --target web --release --out-dir ../../web/pkg-fit
+//! --no-pack --no-typescript -- --features fit`) and load it in the worker when the user fits;
+//! it has every export of the main module too.
 
 #[cfg(feature = "bench")]
 mod bench;
@@ -43,6 +50,7 @@ use std::rc::Rc;
 use velocurve_core::sampler::Sample;
 use velocurve_core::sampler::{taylor_terms, Method as CoreMethod};
 use velocurve_core::solve::Which;
+#[cfg(feature = "fit")]
 use velocurve_core::topp::Fit;
 use velocurve_core::{LimitKind, Mesh, Mesher, Scene, Sequence as CoreSequence, Solution};
 use wasm_bindgen::prelude::*;
@@ -265,7 +273,9 @@ impl Velocurve {
 
     /// The fastest rest-to-rest timing within the scene's `limits` over arc length `length`
     /// (default: one loop of the start's closed component): `velocurve fit`. Throws an `Error`
-    /// with `field` (`limits`, `limits.jerk`, `length`, …) on bad input.
+    /// with `field` (`limits`, `limits.jerk`, `length`, …) on bad input. Only with the `fit`
+    /// feature (see the module docs).
+    #[cfg(feature = "fit")]
     pub fn fit(&mut self, json: &str, length: Option<f64>) -> Result<Fitted, JsValue> {
         let scene = Scene::from_json_str(json).map_err(|e| js_error(&e))?;
         let fit = scene.fit(length).map_err(|e| js_error(&e))?;
@@ -555,11 +565,13 @@ impl Bundle {
 }
 
 /// A fitted scene ([`Velocurve::fit`]).
+#[cfg(feature = "fit")]
 #[wasm_bindgen]
 pub struct Fitted {
     fit: Fit,
 }
 
+#[cfg(feature = "fit")]
 #[wasm_bindgen]
 impl Fitted {
     /// The fitted scene (the input with its `speed` and `duration` replaced), a plain object

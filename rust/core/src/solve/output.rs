@@ -35,7 +35,7 @@ fn kinematics_header() -> String {
     for what in ["angle", "rate", "acc"] {
         for joint in ["shoulder", "elbow", "wrist"] {
             for ch in EULER_CHANNELS {
-                let _ = write!(h, ",{joint}_{}_{what}", &ch[..1].to_lowercase());
+                let _ = write!(h, ",{joint}_{}_{what}", ch[..1].to_ascii_lowercase());
             }
         }
     }
