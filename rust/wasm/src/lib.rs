@@ -219,7 +219,7 @@ pub enum ViolationField {
     Stride = 6,
 }
 
-/// Offsets into [`Fitted::phase_plane`], per grid point: s, the maximum velocity curve
+/// Offsets into `Fitted.phasePlane()` (feature `fit`), per grid point: s, the maximum velocity curve
 /// ṡ_max(s) (each point's limits alone), the controllable ṡ (the fastest from which rest at the
 /// end is reachable, second order) and the fitted ṡ(s).
 #[wasm_bindgen]

@@ -3,7 +3,7 @@
 //!
 //! The state is (s, v = ṡ, a = s̈) and the control s⃛, constant over each step of length dt
 //! (≈ the second-order fit's duration / [`STEPS`], so the result fits in 1000 knots). At a
-//! state, the limits give ([`Bounds`]): a cap on v (speed, normal, axis and joint speeds), an
+//! state, the limits give (`Bounds`): a cap on v (speed, normal, axis and joint speeds), an
 //! interval of a (tangential, |p̈| = √(a² + v⁴κ²), axis and joint accelerations) and an interval
 //! of s⃛ (|jerk| with jerk = s⃛k + w, w = 3vac + v³dc/ds: s⃛ ∈ −w·k ± √(J² − |w|² + (w·k)²)).
 //!
@@ -35,7 +35,8 @@ pub const STEPS: usize = 900;
 /// A stop this close to the end (relative) ends the motion; the speeds are then scaled by
 /// L/s_end to land exactly (and checked like the rest).
 const END_GAP: f64 = 1e-6;
-/// The relative margin inside every limit the greedy keeps (see [`fit`]).
+/// The relative margin inside every limit the greedy keeps (1e-4 for speed, tangential and
+/// jerk limits, ten times that for the geometry-dependent ones; see the comment in `fit`).
 pub const JERK_MARGIN: f64 = 1e-4;
 /// Bisection iterations on s⃛ per step.
 const BISECTIONS: usize = 28;

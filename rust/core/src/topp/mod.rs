@@ -17,7 +17,7 @@
 //!    (checked by simulating the braking), found by bisection. On a straight line this is the
 //!    7-segment S-curve. v(t) is then C¹ piecewise quadratic, stored exactly as a
 //!    `kochanek-bartels` profile whose tension and bias at each knot make its tangent v̇(tᵢ)
-//!    ([`knots`]).
+//!    (`knots.rs`).
 //! 4. Check and repeat: the motion is evaluated between the grid points too (the odd points of
 //!    step 1; for jerk, at quarter steps); each limit exceeded there by a factor r > 1 is
 //!    lowered by r³ and the fit is redone (at most [`MAX_REFITS`] times), so the stored motion
