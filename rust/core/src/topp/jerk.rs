@@ -12,10 +12,13 @@
 //! bound, a held there, then — from the moment a²/(2v) reaches the jerk bound — the release
 //! s⃛ = a²/(2v), which brings v and a to zero together. Each step takes the largest s⃛ whose
 //! next state is safe: the upper bound if that is safe, else a bisection between the braking
-//! s⃛ (safe by construction) and it. When the braking manoeuvre itself releases, the rest of
-//! the motion is that release, one last step. On a straight line this is the 7-segment
-//! S-curve, up to the steps' quantisation of the switching times (tests: 1e-3 relative or
-//! better on the closed form).
+//! s⃛ (safe by construction) and it. The braking manoeuvre aims a hair inside the acceleration
+//! bounds of both ends of its step, and every step is checked inside too (at grid spacing in s,
+//! at the peak of v, s⃛ against its bounds there). When the braking manoeuvre itself releases,
+//! the motion stops: at the end of the path that is the last step; before it (rare: where a
+//! limit forces rest) the motion moves off again from rest. On a straight line this is the
+//! 7-segment S-curve, up to the steps' quantisation of the switching times and the margin
+//! below (tests: ≤ 1.2e-4 relative on the closed form).
 //!
 //! Geometry between grid points is interpolated: k and c by cubic Hermite (with c and dc/ds as
 //! their derivatives), the rest linearly. The motion is then checked with the stored profile
@@ -207,7 +210,7 @@ impl<'a> Bounds<'a> {
         (lo + m, hi - m)
     }
 
-    /// Whether the state is within every limit (with a relative tolerance of 1e-12).
+    /// Whether the state is within every limit (tolerances: 1e-12 relative on v, 1e-9 on a).
     fn feasible(&self, st: St) -> bool {
         let g = self.geo(st.s);
         let (cap, lo, hi) = self.accel(&g, st.v);
@@ -228,9 +231,8 @@ impl<'a> Bounds<'a> {
             return Brake::Fail;
         }
         if st.a < 0.0 && st.a * st.a >= 2.0 * jh0 * st.v {
-            let jh = jh0;
             let j = st.a * st.a / (2.0 * st.v);
-            if j > jh * (1.0 + 1e-9) {
+            if j > jh0 * (1.0 + 1e-9) {
                 return Brake::Fail;
             }
             return Brake::Release { j, tau: -st.a / j };
