@@ -93,4 +93,16 @@ if [ ! -f "$PKG" ] || [ -n "$(find rust Cargo.toml Cargo.lock -newer "$PKG" -typ
 else
   say "wasm package is up to date"
 fi
+# The second module: the same crate with the `fit` feature (the fastest timing within limits),
+# loaded by the worker only when the user asks for it (it adds ~16 KiB gzip to the module).
+FIT=web/pkg-fit/velocurve_wasm_bg.wasm
+if [ ! -f "$FIT" ] || [ -n "$(find rust Cargo.toml Cargo.lock -newer "$FIT" -type f -print -quit)" ]; then
+  say "building the fit module (wasm-pack build --release --features fit)"
+  wasm-pack build rust/wasm --target web --release --out-dir ../../web/pkg-fit --no-pack --no-typescript \
+    -- --features fit
+  rm -f web/pkg-fit/.gitignore
+  touch "$FIT"
+else
+  say "fit module is up to date"
+fi
 say "ready"

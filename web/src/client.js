@@ -24,8 +24,9 @@ export function createClient({ onBusy = () => {} } = {}) {
     const call = calls.get(data.id);
     if (call) {
       calls.delete(data.id);
-      if (data.error !== undefined) call.reject(new Error(data.error));
-      else call.resolve(data.text ?? data.bytes ?? data.layout);
+      if (data.error !== undefined)
+        call.reject(Object.assign(new Error(data.error), { field: data.field ?? null }));
+      else call.resolve(data.text ?? data.bytes ?? data.layout ?? data.fitted);
       return;
     }
     if (!inFlight || inFlight.id !== data.id) return;

@@ -18,6 +18,7 @@ export function fieldKey(path) {
     'start',
     'bounds',
     'arm',
+    'limits',
     'method',
     'reverse',
     'resolution',

@@ -2,7 +2,17 @@
 // `ArmField`, `SpeedField` and `SingularField` enums of rust/wasm): the worker sends them with
 // every bundle and main.js installs them here, so no module repeats an offset by hand.
 // Read them at call time (`layout.frame.Stride`), not at import time.
-export const layout = { frame: null, arm: null, speed: null, singular: null, errors: null };
+export const layout = {
+  frame: null,
+  arm: null,
+  speed: null,
+  singular: null,
+  errors: null,
+  kinematics: null,
+  violation: null,
+  phase: null,
+  limit: null,
+};
 
 /** Install the layouts of a bundle (`bundle.layout`). */
 export function setLayout(l) {

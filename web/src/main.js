@@ -15,6 +15,7 @@ import { createPlots } from './plots.js';
 import { createTimeline } from './timeline.js';
 import { createPanel } from './panel.js';
 import { createSession } from './session.js';
+import { createLimits } from './limits.js';
 import { numberOrText } from './fields.js';
 import { PRESETS, DEFAULT_PRESET, presetScene } from './presets.js';
 import { readHash, writeHash, loadSaved, saveView, sceneText } from './state.js';
@@ -73,9 +74,24 @@ async function main() {
     },
     onFit: () => current && frameCamera(current),
   });
+  const limits = createLimits($('side'), {
+    onEdit: (change) => {
+      preset = '';
+      session.edit(change);
+    },
+    fit: (length) => client.exportText('fit', session.text, { length }),
+  });
+  // The form the session fills: the panel and the limits.
+  const form = {
+    render(d) {
+      panel.render(d);
+      limits.render(d);
+    },
+    setPreset: (...a) => panel.setPreset(...a),
+  };
   const session = createSession({
     client,
-    panel,
+    panel: form,
     alertEl: $('error'),
     drawn,
     onDrawn: (b, { reframe }) => draw(b, reframe),
@@ -97,6 +113,7 @@ async function main() {
     const t = current ? current.velocity.t[Math.min(n, current.velocity.t.length - 1)] : 0;
     plots.setTime(t);
     editor.setTime(t);
+    limits.setTime(t);
     saveViewSoon();
   }
   const timeline = createTimeline($('timeline'), {
@@ -194,6 +211,7 @@ async function main() {
     }
     overlay.setFrames(b.linear.frames, b.velocity.frames, R);
     plots.setData(b);
+    limits.setData(b, b.scene);
     editor.setProfile(s.speed, s.duration);
     editor.setCurve(b.speed, s.duration);
     panel.showErrors(b.method, b.errors);
@@ -290,8 +308,16 @@ async function main() {
     // Markers 0.4 of the linear step across (gaps stay visible), within sane bounds of the scene.
     const step = Math.abs(b.length) / Math.max(b.count - 1, 1);
     const r = Math.min(Math.max(step * 0.2, b.radius * 0.005), b.radius * 0.02) * display.markerSize;
-    objects.setMarkers('linear', b.linear.positions, r, unreachedMask(b.linear.arm, b.count));
-    objects.setMarkers('velocity', b.velocity.positions, r, unreachedMask(b.velocity.arm, b.count));
+    // Red: a target out of the arm's reach, or a frame over a limit.
+    const red = (arm, seq) => {
+      const a = unreachedMask(arm, b.count);
+      const v = limits.violationMask(b, seq);
+      if (!v) return a;
+      if (a) for (let i = 0; i < v.length; i++) v[i] |= a[i];
+      return v;
+    };
+    objects.setMarkers('linear', b.linear.positions, r, red(b.linear.arm, 1));
+    objects.setMarkers('velocity', b.velocity.positions, r, red(b.velocity.arm, 0));
     objects.setGhosts(b.exact, r * 1.25);
   }
 

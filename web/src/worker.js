@@ -2,9 +2,10 @@
 // Messages in:  {id, type: 'compute', sceneJson, have: {meshKey, traceKey}}
 //               {id, type: 'bvh' | 'csv', sceneJson, sequence?, up?}   {id, type: 'layout'}
 //               {id, type: 'gltf', sceneJson, surfaces?}
+//               {id, type: 'fit', sceneJson, length?}  (loads the fit module on first use)
 // Messages out: {id, bundle} (typed arrays transferred) | {id, text} | {id, layout}
 //               | {id, bytes} (a Uint8Array, its buffer transferred: the .glb)
-//               | {id, error, field}
+//               | {id, fitted: {scene, duration, length, jerk, phase}} | {id, error, field}
 // A compute is ONE core call, `solve`, then getters: the bundle carries everything the page
 // draws, so playback needs no wasm call. Meshes and components are sent only when their key
 // (computed by the core) differs from what the page already draws.
@@ -18,6 +19,10 @@ import init, {
   SpeedField,
   SingularField,
   ErrorField,
+  KinematicsField,
+  ViolationField,
+  PhaseField,
+  Limit,
 } from '../pkg/velocurve_wasm.js';
 
 /** Points of the speed curve sent for the editor and plots. */
@@ -30,7 +35,22 @@ const LAYOUT = {
   speed: { ...SpeedField },
   singular: { ...SingularField },
   errors: { ...ErrorField },
+  kinematics: { ...KinematicsField },
+  violation: { ...ViolationField },
+  phase: { ...PhaseField },
+  limit: { ...Limit },
 };
+
+/** The fit module (the same core with `fit`), loaded on the first "Fastest within limits". */
+let fitCore = null;
+async function fitter() {
+  if (!fitCore) {
+    const m = await import('../pkg-fit/velocurve_wasm.js');
+    await m.default();
+    fitCore = new m.Velocurve();
+  }
+  return fitCore;
+}
 const METHOD_NAMES = {
   [Method.Exact]: 'exact',
   [Method.Taylor]: 'taylor',
@@ -152,6 +172,14 @@ function compute(core, { sceneJson, have }) {
     boundsClipped: b.boundsClipped,
     singular: b.singularPoints(),
     arm: b.armConfig(),
+    // Kinematics and violations only for a scene with limits (they cost a pass per sequence).
+    limits: b.hasLimits
+      ? {
+          velocity: b.kinematics(Sequence.Velocity),
+          linear: b.kinematics(Sequence.Linear),
+          violations: b.violations(),
+        }
+      : null,
     stats: Array.from(b.stats()),
     hasBvh: true,
     calls,
@@ -186,6 +214,17 @@ self.onmessage = async ({ data: msg }) => {
     } else if (msg.type === 'gltf') {
       const bytes = bundleOf(core, msg.sceneJson).gltf({ surfaces: msg.surfaces !== false });
       self.postMessage({ id: msg.id, bytes }, [bytes.buffer]);
+    } else if (msg.type === 'fit') {
+      const f = (await fitter()).fit(msg.sceneJson, msg.length ?? undefined);
+      const fitted = {
+        scene: f.scene(),
+        duration: f.duration,
+        length: f.length,
+        jerk: f.jerk,
+        phase: f.phasePlane(),
+      };
+      f.free();
+      self.postMessage({ id: msg.id, fitted }, [fitted.phase.buffer]);
     } else if (msg.type === 'csv') {
       self.postMessage({ id: msg.id, text: bundleOf(core, msg.sceneJson).csv() });
     } else {
