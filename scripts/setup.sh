@@ -93,16 +93,17 @@ if [ ! -f "$PKG" ] || [ -n "$(find rust Cargo.toml Cargo.lock -newer "$PKG" -typ
 else
   say "wasm package is up to date"
 fi
-# The second module: the same crate with the `fit` feature (the fastest timing within limits),
-# loaded by the worker only when the user asks for it (it adds ~16 KiB gzip to the module).
-FIT=web/pkg-fit/velocurve_wasm_bg.wasm
-if [ ! -f "$FIT" ] || [ -n "$(find rust Cargo.toml Cargo.lock -newer "$FIT" -type f -print -quit)" ]; then
-  say "building the fit module (wasm-pack build --release --features fit)"
-  wasm-pack build rust/wasm --target web --release --out-dir ../../web/pkg-fit --no-pack --no-typescript \
-    -- --features fit
-  rm -f web/pkg-fit/.gitignore
-  touch "$FIT"
+# The second module: the same crate with the features `fit` (the fastest timing within limits)
+# and `gltf` (the glTF writer), loaded by the worker only when the user fits or exports glTF
+# (together ~30 KiB gzip that the first view does not need).
+EXTRA=web/pkg-extra/velocurve_wasm_bg.wasm
+if [ ! -f "$EXTRA" ] || [ -n "$(find rust Cargo.toml Cargo.lock -newer "$EXTRA" -type f -print -quit)" ]; then
+  say "building the second wasm module (wasm-pack build --release --features fit,gltf)"
+  wasm-pack build rust/wasm --target web --release --out-dir ../../web/pkg-extra --no-pack --no-typescript \
+    -- --features fit,gltf
+  rm -f web/pkg-extra/.gitignore
+  touch "$EXTRA"
 else
-  say "fit module is up to date"
+  say "second wasm module is up to date"
 fi
 say "ready"

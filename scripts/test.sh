@@ -32,7 +32,7 @@ finish() {
 lint() {
   cargo fmt --all -- --check &&
     cargo clippy --workspace --all-targets --all-features --quiet -- -D warnings &&
-    cargo clippy -p velocurve-wasm --target wasm32-unknown-unknown --all-targets --features bench --quiet -- -D warnings &&
+    cargo clippy -p velocurve-wasm --target wasm32-unknown-unknown --all-targets --features bench,fit,gltf --quiet -- -D warnings &&
     prettier --check --log-level warn web/src web/index.html tests scripts bench vite.config.js package.json
 }
 wasm_browser_tests() {

@@ -41,15 +41,16 @@ const LAYOUT = {
   limit: { ...Limit },
 };
 
-/** The fit module (the same core with `fit`), loaded on the first "Fastest within limits". */
-let fitCore = null;
-async function fitter() {
-  if (!fitCore) {
-    const m = await import('../pkg-fit/velocurve_wasm.js');
+/** The second module (the same core with `fit` and `gltf`), loaded on the first "Fastest
+ * within limits" or glTF export. */
+let extraCore = null;
+async function extra() {
+  if (!extraCore) {
+    const m = await import('../pkg-extra/velocurve_wasm.js');
     await m.default();
-    fitCore = new m.Velocurve();
+    extraCore = new m.Velocurve();
   }
-  return fitCore;
+  return extraCore;
 }
 const METHOD_NAMES = {
   [Method.Exact]: 'exact',
@@ -212,10 +213,12 @@ self.onmessage = async ({ data: msg }) => {
       const up = msg.up === 'y' ? 'y' : 'z';
       self.postMessage({ id: msg.id, text: bundleOf(core, msg.sceneJson).bvhWith(seq, { up }) });
     } else if (msg.type === 'gltf') {
-      const bytes = bundleOf(core, msg.sceneJson).gltf({ surfaces: msg.surfaces !== false });
+      const b = (await extra()).solve(msg.sceneJson);
+      const bytes = b.gltf({ surfaces: msg.surfaces !== false });
+      b.free();
       self.postMessage({ id: msg.id, bytes }, [bytes.buffer]);
     } else if (msg.type === 'fit') {
-      const f = (await fitter()).fit(msg.sceneJson, msg.length ?? undefined);
+      const f = (await extra()).fit(msg.sceneJson, msg.length ?? undefined);
       const fitted = {
         scene: f.scene(),
         duration: f.duration,

@@ -33,12 +33,13 @@
 //! second-order limits, up to about a second with `jerk`): run it in the worker. A fitted
 //! scene is an ordinary scene: pass `JSON.stringify(f.scene())` to `solve`.
 //!
-//! `fit` and `Fitted` exist only with the cargo feature `fit`, which the page's main module
-//! leaves out: measured (wasm-opt -O3, gzip -9) 142,670 bytes before issue 12, 150,594 with the
-//! kinematics and violations getters (main module), 167,621 with `fit` as well. Build the fit
-//! module beside it (`wasm-pack build rust/wasm --target web --release --out-dir ../../web/pkg-fit
-//! --no-pack --no-typescript -- --features fit`) and load it in the worker when the user fits;
-//! it has every export of the main module too.
+//! `fit` and `Fitted` exist only with the cargo feature `fit`, and `Bundle.gltf` only with the
+//! feature `gltf`, which the page's main module leaves out: measured (wasm-opt -O3, gzip -9)
+//! 142,670 bytes before issue 12, 150,594 with the kinematics and violations getters (main
+//! module), 167,621 with `fit` as well; the glTF writer adds ~13 KB more. `scripts/setup.sh`
+//! builds the second module beside the first (`--out-dir ../../web/pkg-extra -- --features
+//! fit,gltf`); the worker loads it on the first fit or glTF export. It has every export of the
+//! main module too.
 
 #[cfg(feature = "bench")]
 mod bench;
@@ -48,6 +49,7 @@ use convert::{js_error, to_js};
 use js_sys::{Float32Array, Float64Array, Uint32Array, Uint8Array};
 use std::rc::Rc;
 use velocurve_core::bvh::Up;
+#[cfg(feature = "gltf")]
 use velocurve_core::gltf::GltfOptions;
 use velocurve_core::sampler::Sample;
 use velocurve_core::sampler::{taylor_terms, Method as CoreMethod};
@@ -538,7 +540,8 @@ impl Bundle {
 
     /// The scene as binary glTF 2.0 (the bytes of `velocurve gltf`), options `{surfaces: bool}`
     /// (default true: both surfaces meshed at the scene's resolution, which is most of the time
-    /// and size).
+    /// and size). Only with the feature `gltf` (the page's second module).
+    #[cfg(feature = "gltf")]
     pub fn gltf(&self, options: JsValue) -> Result<Uint8Array, JsError> {
         let surfaces = js_sys::Reflect::get(&options, &"surfaces".into()).ok().and_then(|v| v.as_bool());
         let options = GltfOptions { surfaces: surfaces.unwrap_or(true) };
