@@ -22,6 +22,7 @@ const TYPES = {
   '.json': 'application/json',
   '.png': 'image/png',
   '.svg': 'image/svg+xml',
+  '.webmanifest': 'application/manifest+json',
 };
 
 /** Serve `dir` (default web/dist) on 127.0.0.1 at a free port. Optional `prefix` mounts it in a
@@ -84,9 +85,10 @@ export async function launch() {
   });
 }
 
-/** Open the page, collecting console errors and page errors into `errors`. */
-export async function openPage(browser, url, { width = 1280, height = 720 } = {}) {
-  const page = await browser.newPage({ viewport: { width, height } });
+/** Open the page, collecting console errors and page errors into `errors`. The page follows
+ * prefers-color-scheme: the tests see the dark theme unless they ask for `colorScheme`. */
+export async function openPage(browser, url, { width = 1280, height = 720, colorScheme = 'dark' } = {}) {
+  const page = await browser.newPage({ viewport: { width, height }, colorScheme });
   const errors = [];
   page.on('console', (m) => {
     if (m.type() === 'error') errors.push(m.text());
@@ -107,7 +109,8 @@ export async function nonBackgroundPixels(page) {
     const ctx = c.getContext('2d');
     ctx.drawImage(src, 0, 0);
     const { data } = ctx.getImageData(0, 0, c.width, c.height);
-    const bg = [0x15, 0x17, 0x1c];
+    // The theme's clear colour (theme.js CLEAR).
+    const bg = document.documentElement.dataset.theme === 'light' ? [0xf6, 0xf7, 0xf9] : [0x15, 0x17, 0x1c];
     const half = Math.floor(c.width / 2);
     const counts = [0, 0];
     for (let y = 0; y < c.height; y++) {

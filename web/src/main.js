@@ -1,7 +1,10 @@
 // Composes the page. The scene being edited (the draft, session.js) goes to the worker on every
 // edit; each answer (a bundle with everything computed) is drawn once, then playback only moves
 // what is already there. The scene lives in the URL hash and localStorage (state.js), with the
-// view (camera, frame, display settings, preset, which of box and arm the user set).
+// view (camera, frame, display settings, preset, which of box and arm the user set, the
+// page-only method). The teaching features (tour, embed mode, figures, theme, offline) are
+// wired by teaching.js on the `app` object below; `app.events` says when a bundle was drawn
+// ('drawn'), the frame changed ('frame') and the page is ready ('ready').
 import * as THREE from 'three';
 import GUI from 'lil-gui';
 import { createClient } from './client.js';
@@ -17,8 +20,12 @@ import { createPanel } from './panel.js';
 import { createSession } from './session.js';
 import { numberOrText } from './fields.js';
 import { PRESETS, DEFAULT_PRESET, presetScene } from './presets.js';
-import { readHash, writeHash, loadSaved, saveView, sceneText } from './state.js';
+import { readHash, writeHash, loadSaved, saveView, sceneText, setStorage } from './state.js';
 import { wireExports, notice } from './exports.js';
+import { PAGE_METHOD } from './panel.js';
+import { applyArcTable } from './arcTable.js';
+import { isEmbed } from './embed.js';
+import { wireTeaching } from './teaching.js';
 
 const $ = (id) => document.getElementById(id);
 const body = document.body;
@@ -46,8 +53,15 @@ async function main() {
   });
   // The buffer layouts come from the core; every module reads them.
   setLayout(await client.layout());
+  const events = new EventTarget();
+  // Embed mode (?embed=1): views, timeline and legend only; this browser's saved scene untouched.
+  const embed = isEmbed();
+  if (embed) setStorage(false);
+  body.classList.toggle('embed', embed);
 
-  const views = createViews($('gl'), [$('label-linear'), $('label-velocity')]);
+  const views = createViews($('gl'), [$('label-linear'), $('label-velocity')], {
+    stacked: embed ? (w, h) => h > w : undefined,
+  });
   const objects = createObjects(views.scene);
   const arms = [
     createArm(views.scene, LAYER_LINEAR, COLORS.linear),
@@ -58,6 +72,7 @@ async function main() {
 
   let current = null; // the bundle drawn
   let preset = ''; // the preset shown unchanged, '' for a custom scene
+  let pageMethod = ''; // PAGE_METHOD: the three.js arc table on top of method exact (arcTable.js)
   const drawn = { meshKey: null, traceKey: null };
 
   const panel = createPanel($('side'), {
@@ -72,6 +87,7 @@ async function main() {
       saveViewSoon();
     },
     onFit: () => current && frameCamera(current),
+    onPageMethod: (m) => (pageMethod = m),
   });
   const session = createSession({
     client,
@@ -98,6 +114,7 @@ async function main() {
     plots.setTime(t);
     editor.setTime(t);
     saveViewSoon();
+    events.dispatchEvent(new CustomEvent('frame', { detail: { n, t } }));
   }
   const timeline = createTimeline($('timeline'), {
     onFrame,
@@ -129,6 +146,7 @@ async function main() {
     display: { ...display },
     preset,
     locks: { ...session.locks },
+    method: pageMethod,
   });
   let viewTimer = 0;
   function saveViewSoon() {
@@ -159,6 +177,13 @@ async function main() {
       preset = p.name;
       panel.setPreset(p.name, p.note);
     }
+    const m = v.method === PAGE_METHOD ? PAGE_METHOD : '';
+    if (m !== pageMethod) {
+      pageMethod = m;
+      panel.setPageMethod(m);
+      if (session.draft) panel.render(session.draft);
+      if (current) draw(current, false);
+    }
     if (Number.isInteger(v.frame)) timeline.setFrame(v.frame);
     return views.setView(v.camera);
   }
@@ -169,6 +194,7 @@ async function main() {
     views.invalidate();
     const s = b.scene;
     b.components = current?.components ?? [];
+    b.closed = current?.closed ?? [];
     current = b;
     if (b.meshes) {
       b.meshes.forEach((m, i) => objects.setSurface(i, m.positions, m.normals, m.indices));
@@ -177,8 +203,13 @@ async function main() {
     if (b.trace) {
       objects.setCurves(b.trace.components, b.trace.closed, b.trace.active);
       b.components = b.trace.components;
+      b.closed = b.trace.closed;
       drawn.traceKey = b.traceKey;
     }
+    // The page-only method replaces the method's part of a bundle solved with method exact.
+    b.core ??= { exact: b.exact, frameErrors: b.frameErrors, errors: b.errors };
+    Object.assign(b, b.core, { arc: null, methodLabel: null });
+    if (pageMethod && b.method === 'exact') applyArcTable(b);
     const [x0, y0, z0, x1, y1, z1] = b.bounds;
     const R = 0.5 * Math.hypot(x1 - x0, y1 - y0, z1 - z0);
     b.radius = R;
@@ -196,7 +227,7 @@ async function main() {
     plots.setData(b);
     editor.setProfile(s.speed, s.duration);
     editor.setCurve(b.speed, s.duration);
-    panel.showErrors(b.method, b.errors);
+    panel.showErrors(b.methodLabel ?? b.method, b.errors);
     panel.showSolved({
       bounds: b.bounds,
       boundsAuto: b.boundsAuto,
@@ -221,6 +252,7 @@ async function main() {
     const v = viewState();
     writeHash(session.valid, v);
     saveView(v);
+    events.dispatchEvent(new Event('drawn'));
   }
 
   function showStatus(b) {
@@ -234,7 +266,7 @@ async function main() {
         ? ` · arm: ${missV} velocity and ${missL} linear targets out of reach (red)`
         : ' · arm: every target reached';
     $('status').textContent =
-      `${b.count} samples per sequence · method ${b.method} · arc length ${b.length.toFixed(4)}` +
+      `${b.count} samples per sequence · method ${b.methodLabel ?? b.method} · arc length ${b.length.toFixed(4)}` +
       (sing ? ` · ${sing} singular point${sing > 1 ? 's' : ''} crossed` : '') +
       armText;
   }
@@ -281,7 +313,7 @@ async function main() {
     const step = Math.abs(b.length) / Math.max(b.count - 1, 1);
     const r = Math.min(Math.max(step * 0.2, b.radius * 0.005), b.radius * 0.02) * display.markerSize;
     objects.setMarkers('linear', b.linear.positions, r, unreachedMask(b.linear.arm, b.count));
-    objects.setMarkers('velocity', b.velocity.positions, r, unreachedMask(b.velocity.arm, b.count));
+    objects.setMarkers('velocity', b.arc ?? b.velocity.positions, r, unreachedMask(b.velocity.arm, b.count));
     objects.setGhosts(b.exact, r * 1.25);
   }
 
@@ -404,6 +436,22 @@ async function main() {
     },
   });
 
+  // ---- the teaching features (teaching.js): tour, embed, figures, theme, offline -------------
+  const parts = { views, objects, overlay, plots, editor, timeline, session, panel, display };
+  wireTeaching(parts, {
+    events,
+    embed,
+    applyDisplay,
+    applyView,
+    viewState,
+    frameCamera,
+    current: () => current,
+    placeMarkers: () => current && placeMarkers(current),
+    // A whole scene from outside (an embed message): taken or refused as a whole.
+    loadScene: (scene) => ((preset = ''), session.load(scene, { reframe: true })),
+    persistView: () => session.valid && (writeHash(session.valid, viewState()), saveView(viewState())),
+  });
+
   // ---- read-only view for tests and tooling -------------------------------------------------
   Object.defineProperty(window, '__velocurve', {
     value: Object.freeze({
@@ -420,6 +468,8 @@ async function main() {
           linear: current ? Array.from(current.linear.positions) : [],
           velocity: current ? Array.from(current.velocity.positions) : [],
           exact: current?.exact ? Array.from(current.exact) : null,
+          arc: current?.arc ? Array.from(current.arc) : null,
+          errors: current ? Array.from(current.errors) : [],
           bounds: current ? Array.from(current.bounds) : [],
           boundsAuto: Boolean(current?.boundsAuto),
           components: current?.components?.length ?? 0,
@@ -518,6 +568,7 @@ async function main() {
       }
     });
     body.dataset.ready = 'true';
+    events.dispatchEvent(new Event('ready'));
   }
   return start();
 }

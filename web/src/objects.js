@@ -20,6 +20,19 @@ export const COLORS = {
   start: 0xffffff,
 };
 
+/** The colours that change on a light background (theme.js; the rest read well on both). */
+const DARK = { ...COLORS, ghost: 0xffffff };
+const LIGHT = {
+  ...DARK,
+  curve: 0x1b1e24,
+  curveOther: 0x8a9099,
+  linear: 0x0277bd,
+  velocity: 0xe65100,
+  singular: 0xb08900,
+  start: 0x1b1e24,
+  ghost: 0x1b1e24,
+};
+
 /** Curve lines kept ready: the core traces at most 64 components (trace::MAX_COMPONENTS). */
 const MAX_COMPONENTS = 64;
 const MAX_SINGULAR = 64;
@@ -282,9 +295,27 @@ export function createObjects(scene) {
     },
   };
 
+  /** Colours for a light (true) or dark background; the caller places the markers again. */
+  function setPalette(light) {
+    const p = light ? LIGHT : DARK;
+    for (const k of Object.keys(COLORS)) COLORS[k] = p[k];
+    curveMats[0].color.setHex(p.curve);
+    curveMats[1].color.setHex(p.curveOther);
+    start.material.color.setHex(p.start);
+    singular.material.color.setHex(p.singular);
+    ghostMat.color.setHex(p.ghost);
+    for (const name of ['linear', 'velocity']) {
+      const s = seq[name];
+      for (let i = 0; i < s.xyz.length / 3; i++) placeMarker(name, i, i === s.current);
+      markers[name].instanceMatrix.needsUpdate = true;
+      if (markers[name].instanceColor) markers[name].instanceColor.needsUpdate = true;
+    }
+  }
+
   return {
     surfaces,
     setSurface,
+    setPalette,
     setCurves,
     setMarkers,
     setGhosts,

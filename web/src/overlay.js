@@ -15,6 +15,19 @@ const KINDS = [
   ['c', 'C'],
 ];
 
+/** How the panel writes a number (the tour quotes numbers the same way). */
+export const fmt = (x) => {
+  if (!Number.isFinite(x)) return String(x);
+  const a = Math.abs(x);
+  if (a !== 0 && (a < 1e-3 || a >= 1e5)) return x.toExponential(3);
+  return x.toFixed(4);
+};
+/** The panel's xyz triple at f[i..i+3], and its length. */
+export const vec = (f, i) => `(${fmt(f[i])}, ${fmt(f[i + 1])}, ${fmt(f[i + 2])})`;
+export const norm = (f, i) => fmt(Math.hypot(f[i], f[i + 1], f[i + 2]));
+/** Arrow colours on the light background (theme.js). */
+const LIGHT_COLORS = { gradG: 0x3949ab, gradQ: 0x00796b, k: 0x111111, c: 0xd50000 };
+
 const _o = new THREE.Vector3();
 const _v = new THREE.Vector3();
 
@@ -39,6 +52,7 @@ export function createOverlay(scene, panel) {
   let frames = [null, null];
   let length = 0.3;
   let enabled = true;
+  let hidden = new Set(); // kinds not drawn (the tour shows some arrows only)
 
   // Panel cells, found once.
   const cells = {};
@@ -56,7 +70,7 @@ export function createOverlay(scene, panel) {
       const a = set[j];
       _v.fromArray(f, i + layout.frame[KINDS[j][1]]);
       const m = _v.length();
-      a.visible = enabled && m > 1e-12 && Number.isFinite(m);
+      a.visible = enabled && !hidden.has(KINDS[j][0]) && m > 1e-12 && Number.isFinite(m);
       if (!a.visible) continue;
       // Directions at a common length; c shrinks for gentle curvature: |c|·L ≪ 1 gives a
       // short arrow, a tight turn one of full length.
@@ -66,15 +80,6 @@ export function createOverlay(scene, panel) {
       a.setLength(len, Math.min(len * 0.3, length * 0.12), Math.min(len * 0.15, length * 0.06));
     }
   }
-
-  const fmt = (x) => {
-    if (!Number.isFinite(x)) return String(x);
-    const a = Math.abs(x);
-    if (a !== 0 && (a < 1e-3 || a >= 1e5)) return x.toExponential(3);
-    return x.toFixed(4);
-  };
-  const vec = (f, i) => `(${fmt(f[i])}, ${fmt(f[i + 1])}, ${fmt(f[i + 2])})`;
-  const norm = (f, i) => fmt(Math.hypot(f[i], f[i + 1], f[i + 2]));
 
   function fillPanel(f, i) {
     const L = layout.frame;
@@ -115,9 +120,20 @@ export function createOverlay(scene, panel) {
     if (f && (n + 1) * stride <= f.length && panel.open !== false) fillPanel(f, n * stride);
   }
 
+  /** Colours for a light (true) or dark background. */
+  function setPalette(light) {
+    for (const set of sets)
+      set.forEach((a, j) => a.setColor((light ? LIGHT_COLORS : ARROW_COLORS)[KINDS[j][0]]));
+  }
+
   return {
     setFrames,
     show,
+    setPalette,
+    /** Draw only some arrows: a list of kinds (gradG, gradQ, k, c), or null for all. */
+    only(kinds) {
+      hidden = new Set(kinds ? KINDS.map(([k]) => k).filter((k) => !kinds.includes(k)) : []);
+    },
     set enabled(v) {
       enabled = v;
       if (!v) for (const set of sets) for (const a of set) a.visible = false;

@@ -3,7 +3,9 @@
 // Box and the Arm (Auto, or typed values) and Fit view. Plain labelled HTML; every edit calls
 // onEdit(change, {curve}), where change(draft) mutates a copy of the draft scene and `curve`
 // says the edit changes the curve (g, q, a parameter), which re-fits an automatic box and arm.
-// Errors are shown by fields.js at each input's data-field.
+// Errors are shown by fields.js at each input's data-field. Method also lists the page-only
+// method "three.js arc table" (arcTable.js): the scene's method stays exact and
+// onPageMethod(name) keeps the choice in the view.
 import { numberOrText } from './fields.js';
 
 const NAME_RE = /^[A-Za-z_][A-Za-z0-9_]*$/;
@@ -14,10 +16,14 @@ function rangeFor(v) {
   return [v - w, v + w];
 }
 
-const fmt = (x) => (Math.abs(x) !== 0 && Math.abs(x) < 1e-3 ? x.toExponential(2) : x.toPrecision(3));
+/** The page-only method in the Method list (not a scene file's method). */
+export const PAGE_METHOD = 'three-arc';
+
+/** How the error readout writes a number. */
+export const fmt = (x) => (Math.abs(x) !== 0 && Math.abs(x) < 1e-3 ? x.toExponential(2) : x.toPrecision(3));
 const show = (x) => (typeof x === 'number' ? String(+x.toPrecision(6)) : String(x ?? ''));
 
-export function createPanel(root, { onEdit, onPreset, onLock, onFit, presets }) {
+export function createPanel(root, { onEdit, onPreset, onLock, onFit, onPageMethod, presets }) {
   const $ = (sel) => root.querySelector(sel);
   const gIn = $('#in-g');
   const qIn = $('#in-q');
@@ -48,7 +54,12 @@ export function createPanel(root, { onEdit, onPreset, onLock, onFit, presets }) 
   gIn.addEventListener('input', () => onEdit((d) => (d.surfaces = { ...d.surfaces, g: gIn.value }), curve));
   qIn.addEventListener('input', () => onEdit((d) => (d.surfaces = { ...d.surfaces, q: qIn.value }), curve));
   reverse.addEventListener('change', () => onEdit((d) => (d.reverse = reverse.checked)));
-  method.addEventListener('change', () => onEdit((d) => (d.method = method.value)));
+  let pageMethod = '';
+  method.addEventListener('change', () => {
+    pageMethod = method.value === PAGE_METHOD ? PAGE_METHOD : '';
+    onPageMethod(pageMethod);
+    onEdit((d) => (d.method = pageMethod ? 'exact' : method.value));
+  });
   startIn.addEventListener('change', () =>
     onEdit((d) => {
       const parts = startIn.value.split(/[\s,;]+/).filter(Boolean);
@@ -183,7 +194,8 @@ export function createPanel(root, { onEdit, onPreset, onLock, onFit, presets }) 
     if (active !== gIn) gIn.value = d.surfaces?.g ?? '';
     if (active !== qIn) qIn.value = d.surfaces?.q ?? '';
     reverse.checked = Boolean(d.reverse);
-    method.value = d.method ?? 'exact';
+    const m = d.method ?? 'exact';
+    method.value = pageMethod && m === 'exact' ? pageMethod : m;
     const params = d.params ?? {};
     for (const [name, r] of rows) {
       if (!(name in params)) {
@@ -249,12 +261,12 @@ export function createPanel(root, { onEdit, onPreset, onLock, onFit, presets }) 
   }
 
   /** The chosen method's errors against exact: [residual, position error, timing error]. */
-  function showErrors(methodName, e) {
+  function showErrors(methodName, e, extra = '') {
     readout.textContent =
       methodName === 'exact'
         ? `exact: max residual ${fmt(e[0])} (on the curve, timing exact by construction)`
-        : `${methodName} vs exact: max residual ${fmt(e[0])} · timing error ${fmt(e[2])} · ` +
-          `position error ${fmt(e[1])}`;
+        : `${methodName} vs exact: ${Number.isFinite(e[0]) ? `max residual ${fmt(e[0])} · ` : ''}` +
+          `timing error ${fmt(e[2])} · position error ${fmt(e[1])}${extra}`;
   }
 
   /** Show which preset is loaded ('' = a custom scene) and what to notice in it. */
@@ -264,5 +276,10 @@ export function createPanel(root, { onEdit, onPreset, onLock, onFit, presets }) 
     presetNote.hidden = !note;
   }
 
-  return { render, showSolved, showErrors, setPreset };
+  /** Show the page-only method ('' for the scene's own). */
+  function setPageMethod(name) {
+    pageMethod = name === PAGE_METHOD ? name : '';
+  }
+
+  return { render, showSolved, showErrors, setPreset, setPageMethod };
 }

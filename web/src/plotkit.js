@@ -1,5 +1,6 @@
 // Small 2D-canvas helpers shared by the speed editor and the plots: a HiDPI canvas with a
-// cached static layer, nice axis ticks, axes with labels, and value↔pixel mapping.
+// cached static layer, nice axis ticks, axes with labels, and value↔pixel mapping. PLOT_COLORS
+// is the theme's (theme.js sets it); figures.js writes the same plots as SVG with ticks/frameOf.
 
 export const PLOT_COLORS = {
   grid: 'rgba(255,255,255,0.08)',
@@ -10,6 +11,7 @@ export const PLOT_COLORS = {
   velocity: '#ffb74d',
   cursor: '#ff4081',
   s: '#81c784',
+  backing: 'rgba(21, 23, 28, 0.85)',
 };
 
 /** A canvas sized to its CSS box times devicePixelRatio, plus an offscreen layer for the
@@ -194,7 +196,7 @@ export function drawLegend(ctx, f, items) {
     }
   } else {
     const w = Math.max(...widths) + 8;
-    ctx.fillStyle = 'rgba(21, 23, 28, 0.85)';
+    ctx.fillStyle = PLOT_COLORS.backing;
     ctx.fillRect(right - w - 2, f.rect.y + 2, w, 13 * items.length + 4);
     ctx.textBaseline = 'top';
     items.forEach(([label, color], i) => {

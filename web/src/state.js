@@ -3,7 +3,7 @@
 // the user's draft, which may hold an expression that does not parse yet, and the view). The
 // view is what is not part of the scene file: the camera, the current frame, the display
 // settings, the preset shown and which of box and arm the user set (see main.js viewState).
-// Nothing here ever clears localStorage.
+// Nothing here ever clears localStorage; in embed mode (setStorage(false)) nothing touches it.
 
 const KEY = 'velocurve:v1';
 const HASH_KEY = 'scene';
@@ -68,7 +68,14 @@ export function writeHash(scene, view = null) {
   if (location.hash !== h) history.replaceState(null, '', h);
 }
 
+/** False in embed mode: an embedded page neither reads nor writes this browser's saved scene. */
+let storage = true;
+export function setStorage(on) {
+  storage = on;
+}
+
 function readStore() {
+  if (!storage) return {};
   try {
     const v = JSON.parse(localStorage.getItem(KEY) ?? 'null');
     return v && typeof v === 'object' ? v : {};
@@ -78,6 +85,7 @@ function readStore() {
 }
 
 function writeStore(v) {
+  if (!storage) return;
   try {
     localStorage.setItem(KEY, JSON.stringify(v));
   } catch {

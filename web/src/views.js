@@ -1,6 +1,7 @@
 // Two side-by-side views of one 3D scene, sharing one orbit camera. On narrow screens the views
-// stack. Each view renders the common objects (layer 0) plus its own sequence's layer. Frames
-// are drawn on demand (invalidate(), or a camera move), not continuously.
+// stack (embed mode: when the frame is taller than wide). Each view renders the common objects
+// (layer 0) plus its own sequence's layer. Frames are drawn on demand (invalidate(), or a camera
+// move), not continuously. snapshot() renders both views side by side at any scale (figures).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 
@@ -11,9 +12,11 @@ const NARROW = 720; // px: below this width the views stack vertically
 const CLEAR = 0x15171c;
 const VIEW_DIR = new THREE.Vector3(0.75, -1.0, 0.62).normalize();
 
-export function createViews(canvas, labels) {
+/** `stacked(w, h)` says when the views stack (default: narrower than NARROW). */
+export function createViews(canvas, labels, { stacked: stackedWhen = (w) => w < NARROW } = {}) {
   const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
-  renderer.setClearColor(CLEAR, 1);
+  let clear = CLEAR;
+  renderer.setClearColor(clear, 1);
   renderer.setScissorTest(true);
   const scene = new THREE.Scene();
   scene.add(new THREE.AmbientLight(0xffffff, 0.7));
@@ -45,7 +48,7 @@ export function createViews(canvas, labels) {
     const h = canvas.clientHeight;
     renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
     renderer.setSize(w, h, false);
-    const stacked = w < NARROW;
+    const stacked = stackedWhen(w, h);
     if (stacked) {
       rects[0] = { x: 0, y: 0, w, h: Math.floor(h / 2) };
       rects[1] = { x: 0, y: Math.floor(h / 2), w, h: h - Math.floor(h / 2) };
@@ -218,8 +221,52 @@ export function createViews(canvas, labels) {
     });
   }
 
+  /** Both views side by side, each `scale` × the on-screen size of the first view, on clear
+   * colour `background` (default: the page's): a new 2D canvas. The page's canvas is restored. */
+  function snapshot(scale, background = clear) {
+    const W = Math.max(1, Math.round(rects[0].w * scale));
+    const H = Math.max(1, Math.round(rects[0].h * scale));
+    const max = renderer.getContext().getParameter(renderer.getContext().MAX_VIEWPORT_DIMS);
+    if (2 * W > max[0] || H > max[1]) throw new Error(`${2 * W}×${H} px is larger than WebGL allows here`);
+    renderer.setPixelRatio(1);
+    renderer.setSize(2 * W, H, false);
+    renderer.setClearColor(background, 1);
+    camera.aspect = W / H;
+    camera.updateProjectionMatrix();
+    LAYERS.forEach((layer, i) => {
+      renderer.setViewport(i * W, 0, W, H);
+      renderer.setScissor(i * W, 0, W, H);
+      camera.layers.set(0);
+      camera.layers.enable(layer);
+      renderer.render(scene, camera);
+    });
+    const out = document.createElement('canvas');
+    out.width = 2 * W;
+    out.height = H;
+    out.getContext('2d').drawImage(canvas, 0, 0);
+    renderer.setClearColor(clear, 1);
+    const keep = refit;
+    refit = null; // the camera stays where it is
+    layout();
+    refit = keep;
+    render();
+    return out;
+  }
+
+  /** The clear colour (a theme). */
+  function setClearColor(hex) {
+    clear = hex;
+    renderer.setClearColor(clear, 1);
+    dirty = true;
+  }
+
   return {
     renderer,
+    snapshot,
+    setClearColor,
+    get clearColor() {
+      return clear;
+    },
     scene,
     camera,
     controls,
