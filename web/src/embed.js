@@ -91,7 +91,10 @@ export function createEmbed(app) {
     last = { n, t };
     post({ velocurve: 'frame', frame: n, t });
   });
-  app.events.addEventListener('drawn', () => link && (link.href = fullPageUrl()));
+  app.events.addEventListener('drawn', () => {
+    if (link) link.href = fullPageUrl();
+    document.getElementById('embed-ghost').hidden = !app.current()?.exact;
+  });
 
   async function handle(d) {
     const { timeline, session } = app;
