@@ -100,7 +100,9 @@ export function initTheme(app) {
       $('print-views').removeAttribute('src');
     }
     const scene = app.session.valid;
-    $('print-scene').textContent = scene ? JSON.stringify(scene, null, 2) : '';
+    // One line per key: short enough to read on paper, and still the scene file's JSON.
+    const lines = Object.entries(scene ?? {}).map(([k, v]) => `  ${JSON.stringify(k)}: ${JSON.stringify(v)}`);
+    $('print-scene').textContent = scene ? `{\n${lines.join(',\n')}\n}` : '';
   });
   window.addEventListener('afterprint', () => before && apply(before));
   return {
