@@ -1,6 +1,6 @@
 // Accessibility and small screens (issue #11): axe-core finds no violations (colour contrast
-// included) on the built page, with the About panel open, a Taylor method (ghosts and the
-// error plot) and a field error showing; on a phone (390×844) the views and the start of the
+// included) on the built page, in the dark and the light theme, with the About panel open, a
+// Taylor method (ghosts and the error plot), a field error and the tour showing; on a phone (390×844) the views and the start of the
 // scene form are on the first screen, and a vertical swipe on the views scrolls the page.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -15,16 +15,18 @@ async function ready(page) {
   await page.waitForFunction(() => document.body.dataset.busy === 'false');
 }
 
-test('axe-core: no violations, colour contrast included', async () => {
+test('axe-core: no violations, colour contrast included, in both themes', async () => {
   const server = await startServer();
   const browser = await launch();
   try {
-    for (const size of [
-      { width: 1280, height: 720 },
-      { width: 390, height: 844 },
+    for (const [size, colorScheme] of [
+      [{ width: 1280, height: 720 }, 'dark'],
+      [{ width: 390, height: 844 }, 'dark'],
+      [{ width: 1280, height: 720 }, 'light'],
+      [{ width: 390, height: 844 }, 'light'],
     ]) {
       // axe is injected by the test (the page's CSP allows no inline script, rightly).
-      const page = await browser.newPage({ viewport: size, bypassCSP: true });
+      const page = await browser.newPage({ viewport: size, bypassCSP: true, colorScheme });
       await page.goto(server.url);
       await ready(page);
       await page.evaluate(() => (document.getElementById('about').open = true));
@@ -34,6 +36,16 @@ test('axe-core: no violations, colour contrast included', async () => {
         await fps.fill('2000');
         await fps.press('Enter');
       });
+      assert.equal(await page.evaluate(() => document.documentElement.dataset.theme), colorScheme);
+      // The tour's dialog is part of the page checked.
+      await page.getByRole('button', { name: 'Tour', exact: true }).click();
+      await page.locator('.tour').waitFor();
+      // Once its fade-in is over (axe would measure the contrast of a half-transparent panel).
+      await page.waitForFunction(
+        () =>
+          document.body.dataset.busy === 'false' &&
+          document.querySelector('.tour').getAnimations().length === 0,
+      );
       await page.addScriptTag({ content: AXE });
       const v = await page.evaluate(async () => {
         const r = await window.axe.run(document, { resultTypes: ['violations'] });
@@ -41,7 +53,7 @@ test('axe-core: no violations, colour contrast included', async () => {
           (x) => `${x.id} (${x.impact}): ${x.nodes.map((n) => n.target.join(' ')).join(', ')}`,
         );
       });
-      assert.deepEqual(v, [], `${size.width}×${size.height}: ${v.join(' | ')}`);
+      assert.deepEqual(v, [], `${size.width}×${size.height} ${colorScheme}: ${v.join(' | ')}`);
       await page.close();
     }
   } finally {
