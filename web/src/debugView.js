@@ -1,0 +1,66 @@
+// The page's read-only view for tests and tooling: window.__velocurve.state (the scene, the
+// draft, positions, frame, view, counted calls …), bundleStrings() and project(). Nothing in the
+// page reads it.
+import * as THREE from 'three';
+
+/** Install window.__velocurve over the page's parts; `get()` returns the live ones. */
+export function installDebugView(get) {
+  const $ = (id) => document.getElementById(id);
+  Object.defineProperty(window, '__velocurve', {
+    value: Object.freeze({
+      get state() {
+        const { session, client, timeline, editor, current, preset, viewState } = get();
+        return {
+          revision: session.revision,
+          busy: client.busy,
+          error: $('error').hidden ? '' : $('error').textContent,
+          scene: session.valid && structuredClone(session.valid),
+          draft: session.draft && structuredClone(session.draft),
+          count: current?.count ?? 0,
+          frame: timeline.frame,
+          playing: timeline.playing,
+          linear: current ? Array.from(current.linear.positions) : [],
+          velocity: current ? Array.from(current.velocity.positions) : [],
+          exact: current?.exact ? Array.from(current.exact) : null,
+          arc: current?.arc ? Array.from(current.arc) : null,
+          errors: current ? Array.from(current.errors) : [],
+          bounds: current ? Array.from(current.bounds) : [],
+          boundsAuto: Boolean(current?.boundsAuto),
+          components: current?.components?.length ?? 0,
+          hasArm: Boolean(current?.velocity.arm),
+          arm: {
+            linear: current?.linear.arm ? Array.from(current.linear.arm) : [],
+            velocity: current?.velocity.arm ? Array.from(current.velocity.arm) : [],
+          },
+          hasBvh: Boolean(current?.hasBvh),
+          knots: editor.knotClientPositions(),
+          calls: current?.calls ? { ...current.calls } : null,
+          stats: current?.stats ? [...current.stats] : null,
+          preset,
+          view: viewState(),
+        };
+      },
+      /** Every string in the last bundle outside its `scene` object, with its path: the core
+       * sends data as typed arrays and numbers, so only short keys and names may appear. */
+      bundleStrings() {
+        const out = [];
+        const walk = (v, path) => {
+          if (typeof v === 'string') out.push([path, v]);
+          else if (v && typeof v === 'object' && !ArrayBuffer.isView(v))
+            for (const [k, x] of Object.entries(v))
+              if (!(path === '' && ['scene', 'arm'].includes(k))) walk(x, `${path}.${k}`);
+        };
+        walk(get().current, '');
+        return out;
+      },
+      /** Client coordinates of world point `xyz` in view 0 (linear) or 1 (velocity). */
+      project(xyz, view) {
+        const { views } = get();
+        const p = new THREE.Vector3(...xyz).project(views.camera);
+        const r = views.rects[view];
+        const box = $('gl').getBoundingClientRect();
+        return [box.left + r.x + ((p.x + 1) / 2) * r.w, box.top + r.y + ((1 - p.y) / 2) * r.h];
+      },
+    }),
+  });
+}
