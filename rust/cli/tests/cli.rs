@@ -1,26 +1,11 @@
 //! The `velocurve` binary end to end: output shape and values, CSV, validation, and bad input
 //! (exit code 2, one line on stderr naming the field).
 
-use std::io::Write;
-use std::process::{Command, Output, Stdio};
+mod common;
+use common::run;
+use std::process::{Command, Stdio};
 
 const FIXTURE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures/sphere-plane.json");
-
-fn run(args: &[&str], stdin: Option<&str>) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_velocurve"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn velocurve");
-    let mut pipe = child.stdin.take().unwrap();
-    if let Some(text) = stdin {
-        pipe.write_all(text.as_bytes()).unwrap();
-    }
-    drop(pipe);
-    child.wait_with_output().unwrap()
-}
 
 #[test]
 fn sample_prints_both_sequences() {

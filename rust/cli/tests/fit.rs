@@ -3,19 +3,10 @@
 //! `sample` reports kinematics and violations; bad input exits 2 with one line.
 
 use serde_json::{json, Value};
-use std::io::Write;
-use std::process::{Command, Output, Stdio};
+mod common;
 
-fn run(args: &[&str], stdin: &str) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_velocurve"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn velocurve");
-    child.stdin.take().unwrap().write_all(stdin.as_bytes()).unwrap();
-    child.wait_with_output().unwrap()
+fn run(args: &[&str], stdin: &str) -> std::process::Output {
+    common::run(args, Some(stdin))
 }
 
 fn ok_json(args: &[&str], stdin: &str) -> Value {
