@@ -2,21 +2,14 @@
 // shoulder → elbow → wrist → End Site, there is one frame per sample at 1/fps, and forward
 // kinematics by three.js (AnimationMixer + world matrices) puts the End Site on every velocity
 // sample within 1e-5.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
-import { startServer, launch, openPage, pageState, choosePreset, THREE_DIR, E2E_DIR } from './harness.mjs';
+import { useBrowser, openPage, pageState, choosePreset, THREE_DIR, E2E_DIR } from './harness.mjs';
 
 let server;
 let browser;
-before(async () => {
-  server = await startServer({ mounts: { '/__three/': THREE_DIR, '/__test/': E2E_DIR } });
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+useBrowser((s) => ({ server, browser } = s), { mounts: { '/__three/': THREE_DIR, '/__test/': E2E_DIR } });
 
 for (const preset of ['sphere-plane', 'arm-24fps', 'viviani']) {
   test(`BVHLoader: the exported hand tip follows the velocity samples (${preset})`, async () => {

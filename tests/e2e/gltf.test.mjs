@@ -3,7 +3,7 @@
 // file. (2) The page's file loaded in Chromium by three.js's GLTFLoader: each animation
 // ('velocity', 'linear') played by an AnimationMixer puts its arm's `hand` node on every sample
 // of that sequence, in glTF's y-up axes (x, y, z) ↦ (x, z, −y), within 1e-5 (f32).
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -11,8 +11,7 @@ import path from 'node:path';
 import { execFileSync } from 'node:child_process';
 import { validateBytes } from 'gltf-validator';
 import {
-  startServer,
-  launch,
+  useBrowser,
   openPage,
   pageState,
   choosePreset,
@@ -52,14 +51,7 @@ test('glTF-Validator: 0 errors and 0 warnings on the CLI export of every preset'
 
 let server;
 let browser;
-before(async () => {
-  server = await startServer({ mounts: { '/__three/': THREE_DIR, '/__test/': E2E_DIR } });
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+useBrowser((s) => ({ server, browser } = s), { mounts: { '/__three/': THREE_DIR, '/__test/': E2E_DIR } });
 
 for (const preset of ['arm-24fps', 'viviani', 'sphere-plane']) {
   test(`GLTFLoader: each animation puts its arm's hand on every sample (${preset})`, async () => {

@@ -177,10 +177,10 @@ export function presetNames() {
 /** Register before/after hooks for one test file: a static server and a browser, and with
  * `open` a page already loaded. `set` receives {server, browser, page?, errors?}, then the
  * optional async `ready(s)` runs (one hook, so the order is certain). */
-export function useBrowser(set, { open = false, ready } = {}) {
+export function useBrowser(set, { open = false, ready, mounts = {} } = {}) {
   const s = {};
   before(async () => {
-    s.server = await startServer();
+    s.server = await startServer({ mounts });
     s.browser = await launch();
     if (open) Object.assign(s, await openPage(s.browser, s.server.url));
     set(s);
