@@ -93,4 +93,17 @@ if [ ! -f "$PKG" ] || [ -n "$(find rust Cargo.toml Cargo.lock -newer "$PKG" -typ
 else
   say "wasm package is up to date"
 fi
+# The second module: the same crate with the features `fit` (the fastest timing within limits)
+# and `gltf` (the glTF writer), loaded by the worker only when the user fits or exports glTF
+# (together ~30 KiB gzip that the first view does not need).
+EXTRA=web/pkg-extra/velocurve_wasm_bg.wasm
+if [ ! -f "$EXTRA" ] || [ -n "$(find rust Cargo.toml Cargo.lock -newer "$EXTRA" -type f -print -quit)" ]; then
+  say "building the second wasm module (wasm-pack build --release --features fit,gltf)"
+  wasm-pack build rust/wasm --target web --release --out-dir ../../web/pkg-extra --no-pack --no-typescript \
+    -- --features fit,gltf
+  rm -f web/pkg-extra/.gitignore
+  touch "$EXTRA"
+else
+  say "second wasm module is up to date"
+fi
 say "ready"

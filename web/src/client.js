@@ -40,7 +40,7 @@ export function createClient({ onBusy = () => {}, onRestart = () => {}, watchdog
   let newest = 0; // id of the newest compute request
   let inFlight = null; // {id, req, attempts}
   let queued = null; // {sceneJson, have, resolve}, not yet posted
-  const calls = new Map(); // id → {msg, resolve, reject, attempts} for bvh/csv/layout/memory
+  const calls = new Map(); // id → {msg, resolve, reject, attempts} for bvh/csv/gltf/fit/layout/memory
   let watchdog = 0;
   let trapAlways = false; // test hook: every new worker traps on every solve
 
@@ -112,8 +112,9 @@ export function createClient({ onBusy = () => {}, onRestart = () => {}, watchdog
     if (call) {
       calls.delete(data.id);
       armWatchdog();
-      if (data.error !== undefined) call.reject(new Error(data.error));
-      else call.resolve(data.text ?? data.layout ?? data.memory);
+      if (data.error !== undefined)
+        call.reject(Object.assign(new Error(data.error), { field: data.field ?? null }));
+      else call.resolve(data.text ?? data.bytes ?? data.layout ?? data.fitted ?? data.memory);
       return;
     }
     if (!inFlight || inFlight.id !== data.id) return;
@@ -227,7 +228,8 @@ export function createClient({ onBusy = () => {}, onRestart = () => {}, watchdog
     });
   }
 
-  /** Ask the worker for a text export ('bvh' or 'csv') of a scene. */
+  /** Ask the worker for an export of a scene: text ('bvh', 'csv'), a Uint8Array ('gltf'), or
+   * the fitted profile ('fit'). */
   const exportText = (type, sceneJson, extra = {}) => call({ type, sceneJson, ...extra });
   /** The core's buffer layouts ({frame, arm, speed, singular}: field → offset, and Stride). */
   const layout = () => call({ type: 'layout' });

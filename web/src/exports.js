@@ -40,12 +40,17 @@ export function wireExports({ session, client, current, onImport, viewState }) {
     try {
       download(name, await client.exportText(type, session.text, extra), mime);
     } catch (e) {
-      notice(`${type.toUpperCase()} export failed: ${e.message}`);
+      notice(`${type === 'gltf' ? 'glTF' : type.toUpperCase()} export failed: ${e.message}`);
     }
   }
   $('btn-csv').addEventListener('click', () => exportText('csv', 'velocurve-samples.csv', 'text/csv'));
-  $('btn-bvh').addEventListener('click', () =>
-    exportText('bvh', 'velocurve-velocity.bvh', 'text/plain', { sequence: 'velocity' }),
+  $('btn-bvh').addEventListener('click', () => {
+    const sequence = $('sel-bvh-seq').value;
+    const up = $('chk-bvh-yup').checked ? 'y' : 'z';
+    exportText('bvh', `velocurve-${sequence}${up === 'y' ? '-yup' : ''}.bvh`, 'text/plain', { sequence, up });
+  });
+  $('btn-gltf').addEventListener('click', () =>
+    exportText('gltf', 'velocurve.glb', 'model/gltf-binary', { surfaces: true }),
   );
   $('btn-share').addEventListener('click', async () => {
     if (session.valid) writeHash(session.valid, viewState());

@@ -1,7 +1,10 @@
 // Composes the page. The scene being edited (the draft, session.js) goes to the worker on every
 // edit; each answer (a bundle with everything computed) is drawn once, then playback only moves
 // what is already there. The scene lives in the URL hash and localStorage (state.js), with the
-// view (camera, frame, display settings, preset, which of box and arm the user set).
+// view (camera, frame, display settings, preset, which of box and arm the user set, the
+// page-only method). The teaching features (tour, embed mode, figures, theme, offline) are
+// wired by teaching.js on the `app` object below; `app.events` says when a bundle was drawn
+// ('drawn'), the frame changed ('frame') and the page is ready ('ready').
 import * as THREE from 'three';
 import GUI from 'lil-gui';
 import { createClient } from './client.js';
@@ -15,10 +18,16 @@ import { createPlots } from './plots.js';
 import { createTimeline } from './timeline.js';
 import { createPanel } from './panel.js';
 import { createSession } from './session.js';
+import { createLimits } from './limits.js';
 import { numberOrText } from './fields.js';
 import { PRESETS, DEFAULT_PRESET, presetScene } from './presets.js';
-import { readHash, writeHash, loadSaved, saveView, sceneText } from './state.js';
+import { readHash, writeHash, loadSaved, saveView, sceneText, setStorage } from './state.js';
 import { wireExports, notice } from './exports.js';
+import { installDebugView } from './debugView.js';
+import { PAGE_METHOD } from './panel.js';
+import { applyArcTable } from './arcTable.js';
+import { isEmbed } from './embed.js';
+import { wireTeaching } from './teaching.js';
 
 const $ = (id) => document.getElementById(id);
 const body = document.body;
@@ -64,8 +73,14 @@ async function main() {
   });
   // The buffer layouts come from the core; every module reads them.
   setLayout(await client.layout());
+  const events = new EventTarget();
+  // Embed mode (?embed=1): views, timeline and legend only; this browser's saved scene untouched.
+  const embed = isEmbed();
+  if (embed) setStorage(false);
+  body.classList.toggle('embed', embed);
 
   const views = createViews($('gl'), [$('label-linear'), $('label-velocity')], {
+    stacked: embed ? (w, h) => h > w : undefined,
     onRest: () => saveViewSoon(),
   });
   const objects = createObjects(views.scene);
@@ -78,6 +93,7 @@ async function main() {
 
   let current = null; // the bundle drawn
   let preset = ''; // the preset shown unchanged, '' for a custom scene
+  let pageMethod = ''; // PAGE_METHOD: the three.js arc table on top of method exact (arcTable.js)
   const drawn = { meshKey: null, traceKey: null };
 
   const panel = createPanel($('side'), {
@@ -92,11 +108,27 @@ async function main() {
       saveViewSoon();
     },
     onFit: () => current && frameCamera(current),
+    onPageMethod: (m) => (pageMethod = m),
   });
+  const limits = createLimits($('side'), {
+    onEdit: (change) => {
+      preset = '';
+      session.edit(change);
+    },
+    fit: (length) => client.exportText('fit', session.text, { length }),
+  });
+  // The form the session fills: the panel and the limits.
+  const form = {
+    render(d) {
+      panel.render(d);
+      limits.render(d);
+    },
+    setPreset: (...a) => panel.setPreset(...a),
+  };
   let timeline = null; // created below, shown by the session's render
   session = createSession({
     client,
-    panel,
+    panel: form,
     alertEl: $('error'),
     drawn,
     onDrawn: (b, { reframe }) => draw(b, reframe),
@@ -121,7 +153,9 @@ async function main() {
     const t = current ? current.velocity.t[Math.min(n, current.velocity.t.length - 1)] : 0;
     plots.setTime(t);
     editor.setTime(t);
+    limits.setTime(t);
     saveViewSoon();
+    events.dispatchEvent(new CustomEvent('frame', { detail: { n, t } }));
   }
   timeline = createTimeline($('timeline'), {
     onFrame,
@@ -153,6 +187,7 @@ async function main() {
     display: { ...display },
     preset,
     locks: { ...session.locks },
+    method: pageMethod,
   });
   let viewTimer = 0;
   function saveViewSoon() {
@@ -183,6 +218,13 @@ async function main() {
       preset = p.name;
       panel.setPreset(p.name, p.note);
     }
+    const m = v.method === PAGE_METHOD ? PAGE_METHOD : '';
+    if (m !== pageMethod) {
+      pageMethod = m;
+      panel.setPageMethod(m);
+      if (session.draft) panel.render(session.draft);
+      if (current) draw(current, false);
+    }
     if (Number.isInteger(v.frame)) timeline.setFrame(v.frame);
     return views.setView(v.camera);
   }
@@ -193,6 +235,7 @@ async function main() {
     views.invalidate();
     const s = b.scene;
     b.components = current?.components ?? [];
+    b.closed = current?.closed ?? [];
     current = b;
     if (b.meshes) {
       b.meshes.forEach((m, i) => objects.setSurface(i, m.positions, m.normals, m.indices));
@@ -201,8 +244,13 @@ async function main() {
     if (b.trace) {
       objects.setCurves(b.trace.components, b.trace.closed, b.trace.active);
       b.components = b.trace.components;
+      b.closed = b.trace.closed;
       drawn.traceKey = b.traceKey;
     }
+    // The page-only method replaces the method's part of a bundle solved with method exact.
+    b.core ??= { exact: b.exact, frameErrors: b.frameErrors, errors: b.errors };
+    Object.assign(b, b.core, { arc: null, methodLabel: null });
+    if (pageMethod && b.method === 'exact') applyArcTable(b);
     const [x0, y0, z0, x1, y1, z1] = b.bounds;
     const R = 0.5 * Math.hypot(x1 - x0, y1 - y0, z1 - z0);
     b.radius = R;
@@ -218,9 +266,10 @@ async function main() {
     }
     overlay.setFrames(b.linear.frames, b.velocity.frames, R);
     plots.setData(b);
+    limits.setData(b, b.scene);
     editor.setProfile(s.speed, s.duration);
     editor.setCurve(b.speed, s.duration);
-    panel.showErrors(b.method, b.errors);
+    panel.showErrors(b.methodLabel ?? b.method, b.errors);
     panel.showSolved({
       bounds: b.bounds,
       boundsAuto: b.boundsAuto,
@@ -245,11 +294,22 @@ async function main() {
     const v = viewState();
     writeHash(session.valid, v);
     saveView(v);
+    events.dispatchEvent(new Event('drawn'));
   }
 
   function showStatus(b) {
     const S = layout.singular;
-    const sing = b.singular.length / S.Stride;
+    const n = b.singular.length / S.Stride;
+    const parts = [];
+    for (let i = 0; i < n; i++) {
+      const r = b.singular.subarray(i * S.Stride, (i + 1) * S.Stride);
+      const at = `(${[r[S.P], r[S.P + 1], r[S.P + 2]].map((x) => +x.toFixed(3)).join(', ')})`;
+      parts.push(
+        r[S.Crossing] > 0.5
+          ? `singular point ${at} crossed ${r[S.Crossings]}×`
+          : `near-singular passage ${at} (σ = ${r[S.Sigma].toPrecision(2)}) followed round`,
+      );
+    }
     const missV = countUnreached(b.velocity.arm);
     const missL = countUnreached(b.linear.arm);
     const armText = !b.velocity.arm
@@ -258,8 +318,8 @@ async function main() {
         ? ` · arm: ${missV} velocity and ${missL} linear targets out of reach (red)`
         : ' · arm: every target reached';
     $('status').textContent =
-      `${b.count} samples per sequence · method ${b.method} · arc length ${b.length.toFixed(4)}` +
-      (sing ? ` · ${sing} singular point${sing > 1 ? 's' : ''} crossed` : '') +
+      `${b.count} samples per sequence · method ${b.methodLabel ?? b.method} · arc length ${b.length.toFixed(4)}` +
+      parts.map((p) => ` · ${p}`).join('') +
       armText;
   }
 
@@ -304,8 +364,16 @@ async function main() {
     // Markers 0.4 of the linear step across (gaps stay visible), within sane bounds of the scene.
     const step = Math.abs(b.length) / Math.max(b.count - 1, 1);
     const r = Math.min(Math.max(step * 0.2, b.radius * 0.005), b.radius * 0.02) * display.markerSize;
-    objects.setMarkers('linear', b.linear.positions, r, unreachedMask(b.linear.arm, b.count));
-    objects.setMarkers('velocity', b.velocity.positions, r, unreachedMask(b.velocity.arm, b.count));
+    // Red: a target out of the arm's reach, or a frame over a limit.
+    const red = (arm, seq) => {
+      const a = unreachedMask(arm, b.count);
+      const v = limits.violationMask(b, seq);
+      if (!v) return a;
+      if (a) for (let i = 0; i < v.length; i++) v[i] |= a[i];
+      return v;
+    };
+    objects.setMarkers('linear', b.linear.positions, r, red(b.linear.arm, 1));
+    objects.setMarkers('velocity', b.arc ?? b.velocity.positions, r, red(b.velocity.arm, 0));
     objects.setGhosts(b.exact, r * 1.25);
   }
 
@@ -428,86 +496,24 @@ async function main() {
     },
   });
 
-  // ---- read-only view for tests and tooling -------------------------------------------------
-  Object.defineProperty(window, '__velocurve', {
-    value: Object.freeze({
-      get state() {
-        return {
-          revision: session.revision,
-          busy: client.busy,
-          error: $('error').hidden ? '' : $('error').textContent,
-          scene: session.valid && structuredClone(session.valid),
-          draft: session.draft && structuredClone(session.draft),
-          count: current?.count ?? 0,
-          frame: timeline.frame,
-          playing: timeline.playing,
-          linear: current ? Array.from(current.linear.positions) : [],
-          velocity: current ? Array.from(current.velocity.positions) : [],
-          exact: current?.exact ? Array.from(current.exact) : null,
-          bounds: current ? Array.from(current.bounds) : [],
-          boundsAuto: Boolean(current?.boundsAuto),
-          components: current?.components?.length ?? 0,
-          hasArm: Boolean(current?.velocity.arm),
-          arm: {
-            linear: current?.linear.arm ? Array.from(current.linear.arm) : [],
-            velocity: current?.velocity.arm ? Array.from(current.velocity.arm) : [],
-          },
-          hasBvh: Boolean(current?.hasBvh),
-          knots: editor.knotClientPositions(),
-          calls: current?.calls ? { ...current.calls } : null,
-          stats: current?.stats ? [...current.stats] : null,
-          preset,
-          view: viewState(),
-          wasmMemory: current?.memory ?? 0,
-          workerRestarts: client.restarts,
-        };
-      },
-      /** The part of `state` that does not grow with the scene (no positions, arm, knots): cheap
-       * to read on every step of the soak, also with 100,000 frames. */
-      get summary() {
-        return {
-          revision: session.revision,
-          busy: client.busy,
-          error: $('error').hidden ? '' : $('error').textContent,
-          notice: $('notice').hidden ? '' : $('notice').textContent,
-          scene: session.valid && structuredClone(session.valid),
-          draft: session.draft && structuredClone(session.draft),
-          count: current?.count ?? 0,
-          frame: timeline.frame,
-          playing: timeline.playing,
-          preset,
-          view: viewState(),
-          knots: editor.knotClientPositions(),
-          wasmMemory: current?.memory ?? 0,
-          workerRestarts: client.restarts,
-        };
-      },
-      /** Every string in the last bundle outside its `scene` object, with its path: the core
-       * sends data as typed arrays and numbers, so only short keys and names may appear. */
-      bundleStrings() {
-        const out = [];
-        const walk = (v, path) => {
-          if (typeof v === 'string') out.push([path, v]);
-          else if (v && typeof v === 'object' && !ArrayBuffer.isView(v))
-            for (const [k, x] of Object.entries(v))
-              if (!(path === '' && ['scene', 'arm'].includes(k))) walk(x, `${path}.${k}`);
-        };
-        walk(current, '');
-        return out;
-      },
-      /** Fault injection (client.js), only when the page was opened with test hooks. */
-      faults: client.faults,
-      /** The worker's wasm memory in bytes (a new worker starts small). */
-      wasmMemory: () => client.memory(),
-      /** Client coordinates of world point `xyz` in view 0 (linear) or 1 (velocity). */
-      project(xyz, view) {
-        const p = new THREE.Vector3(...xyz).project(views.camera);
-        const r = views.rects[view];
-        const box = gl.getBoundingClientRect();
-        return [box.left + r.x + ((p.x + 1) / 2) * r.w, box.top + r.y + ((1 - p.y) / 2) * r.h];
-      },
-    }),
+  // ---- the teaching features (teaching.js): tour, embed, figures, theme, offline -------------
+  const parts = { views, objects, overlay, plots, editor, timeline, session, panel, display };
+  wireTeaching(parts, {
+    events,
+    embed,
+    applyDisplay,
+    applyView,
+    viewState,
+    frameCamera,
+    current: () => current,
+    placeMarkers: () => current && placeMarkers(current),
+    // A whole scene from outside (an embed message): taken or refused as a whole.
+    loadScene: (scene) => ((preset = ''), session.load(scene, { reframe: true })),
+    persistView: () => session.valid && (writeHash(session.valid, viewState()), saveView(viewState())),
   });
+
+  // ---- read-only view for tests and tooling (debugView.js) ----------------------------------
+  installDebugView(() => ({ session, client, timeline, editor, current, preset, viewState, views }));
 
   // ---- start-up: the hash, else the last saved scene, else the default preset -----------------
   async function start() {
@@ -569,6 +575,7 @@ async function main() {
     });
     performance.mark('velocurve:ready'); // the end of the start-up, for the soak's trace
     body.dataset.ready = 'true';
+    events.dispatchEvent(new Event('ready'));
   }
   return start();
 }

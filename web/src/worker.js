@@ -1,9 +1,13 @@
 // The module Web Worker that owns the wasm core: the ONLY module importing the wasm package.
 // Messages in:  {id, type: 'compute', sceneJson, have: {meshKey, traceKey}}
-//               {id, type: 'bvh' | 'csv', sceneJson, sequence?}   {id, type: 'layout'}
+//               {id, type: 'bvh' | 'csv', sceneJson, sequence?, up?}   {id, type: 'layout'}
+//               {id, type: 'gltf', sceneJson, surfaces?}
+//               {id, type: 'fit', sceneJson, length?}  (loads the fit module on first use)
 //               {id, type: 'memory'}
 // Messages out: {id, bundle} (typed arrays transferred) | {id, text} | {id, layout}
-//               | {id, memory} (bytes of wasm memory) | {id, error, field}
+//               | {id, bytes} (a Uint8Array, its buffer transferred: the .glb)
+//               | {id, fitted: {scene, duration, length, jerk, phase}} | {id, error, field}
+//               | {id, memory} (bytes of wasm memory)
 //               | {id, fatal}: the core trapped (a WebAssembly.RuntimeError, e.g. a Rust panic);
 //                 the worker then closes itself, and the page starts a new one (client.js)
 //               | {type: 'alive', name}: sent once the worker holds the Web Lock named after
@@ -21,6 +25,10 @@ import init, {
   SpeedField,
   SingularField,
   ErrorField,
+  KinematicsField,
+  ViolationField,
+  PhaseField,
+  Limit,
 } from '../pkg/velocurve_wasm.js';
 
 /** Points of the speed curve sent for the editor and plots. */
@@ -33,7 +41,23 @@ const LAYOUT = {
   speed: { ...SpeedField },
   singular: { ...SingularField },
   errors: { ...ErrorField },
+  kinematics: { ...KinematicsField },
+  violation: { ...ViolationField },
+  phase: { ...PhaseField },
+  limit: { ...Limit },
 };
+
+/** The second module (the same core with `fit` and `gltf`), loaded on the first "Fastest
+ * within limits" or glTF export. */
+let extraCore = null;
+async function extra() {
+  if (!extraCore) {
+    const m = await import('../pkg-extra/velocurve_wasm.js');
+    await m.default();
+    extraCore = new m.Velocurve();
+  }
+  return extraCore;
+}
 const METHOD_NAMES = {
   [Method.Exact]: 'exact',
   [Method.Taylor]: 'taylor',
@@ -88,40 +112,8 @@ const armed = { trap: 0, close: 0, hang: 0 };
 /** A genuine wasm trap ('unreachable', what a Rust panic becomes in wasm), from a tiny module. */
 function trap() {
   // (module (func (export "f") unreachable))
-  const bytes = Uint8Array.of(
-    0,
-    97,
-    115,
-    109,
-    1,
-    0,
-    0,
-    0,
-    1,
-    4,
-    1,
-    96,
-    0,
-    0,
-    3,
-    2,
-    1,
-    0,
-    7,
-    5,
-    1,
-    1,
-    102,
-    0,
-    0,
-    10,
-    5,
-    1,
-    3,
-    0,
-    0,
-    11,
-  );
+  // prettier-ignore
+  const bytes = Uint8Array.of(0, 97, 115, 109, 1, 0, 0, 0, 1, 4, 1, 96, 0, 0, 3, 2, 1, 0, 7, 5, 1, 1, 102, 0, 0, 10, 5, 1, 3, 0, 0, 11);
   new WebAssembly.Instance(new WebAssembly.Module(bytes)).exports.f();
 }
 function crash({ mode, count = 1, ms = 0 }) {
@@ -228,6 +220,14 @@ function compute(core, { sceneJson, have }) {
     boundsClipped: b.boundsClipped,
     singular: b.singularPoints(),
     arm: b.armConfig(),
+    // Kinematics and violations only for a scene with limits (they cost a pass per sequence).
+    limits: b.hasLimits
+      ? {
+          velocity: b.kinematics(Sequence.Velocity),
+          linear: b.kinematics(Sequence.Linear),
+          violations: b.violations(),
+        }
+      : null,
     stats: Array.from(b.stats()),
     hasBvh: true,
     calls,
@@ -274,7 +274,24 @@ self.onmessage = async ({ data: msg }) => {
       self.postMessage({ id: msg.id, layout: LAYOUT });
     } else if (msg.type === 'bvh') {
       const seq = msg.sequence === 'linear' ? Sequence.Linear : Sequence.Velocity;
-      self.postMessage({ id: msg.id, text: bundleOf(core, msg.sceneJson).bvh(seq) });
+      const up = msg.up === 'y' ? 'y' : 'z';
+      self.postMessage({ id: msg.id, text: bundleOf(core, msg.sceneJson).bvhWith(seq, { up }) });
+    } else if (msg.type === 'gltf') {
+      const b = (await extra()).solve(msg.sceneJson);
+      const bytes = b.gltf({ surfaces: msg.surfaces !== false });
+      b.free();
+      self.postMessage({ id: msg.id, bytes }, [bytes.buffer]);
+    } else if (msg.type === 'fit') {
+      const f = (await extra()).fit(msg.sceneJson, msg.length ?? undefined);
+      const fitted = {
+        scene: f.scene(),
+        duration: f.duration,
+        length: f.length,
+        jerk: f.jerk,
+        phase: f.phasePlane(),
+      };
+      f.free();
+      self.postMessage({ id: msg.id, fitted }, [fitted.phase.buffer]);
     } else if (msg.type === 'csv') {
       self.postMessage({ id: msg.id, text: bundleOf(core, msg.sceneJson).csv() });
     } else {

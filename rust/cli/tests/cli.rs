@@ -1,26 +1,11 @@
 //! The `velocurve` binary end to end: output shape and values, CSV, validation, and bad input
 //! (exit code 2, one line on stderr naming the field).
 
-use std::io::Write;
-use std::process::{Command, Output, Stdio};
+mod common;
+use common::run;
+use std::process::{Command, Stdio};
 
 const FIXTURE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures/sphere-plane.json");
-
-fn run(args: &[&str], stdin: Option<&str>) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_velocurve"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn velocurve");
-    let mut pipe = child.stdin.take().unwrap();
-    if let Some(text) = stdin {
-        pipe.write_all(text.as_bytes()).unwrap();
-    }
-    drop(pipe);
-    child.wait_with_output().unwrap()
-}
 
 #[test]
 fn sample_prints_both_sequences() {
@@ -96,7 +81,7 @@ fn bad_input_exits_2_with_one_line() {
             r#"{"surfaces": {"g": "x^2+y^2+z^2-1", "q": "z-0.6"}, "start": [0,0,0.6], "speed": {"knots": [[0,1],[1,1]]}}"#,
         ),
     );
-    assert!(e.contains("start point (0, 0, 0.6) is not near the curve g=q=0"), "{e}");
+    assert!(e.contains("start: point (0, 0, 0.6) is not near the curve g=q=0"), "{e}");
 }
 
 /// The corpus of bad scenes in tests/fixtures/bad/: each must exit 2 with one line on stderr

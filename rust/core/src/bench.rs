@@ -20,22 +20,29 @@
 //! | `mesh_64`, `mesh_128` | one surface (g) meshed at 64³ / 128³ cells ([`Mesher`]) |
 //! | `ik` | the arm solved for both sequences ([`solve_sequence`]) |
 //! | `full_64`, `full_96` | a full recompute after a parameter change, as the page's worker does it: parse and validate the scene, sample both sequences, the method-error readout, the arm for both, both surfaces meshed, the curve traced (`trace_scene`) |
+//! | `gltf` | the page's "Export glTF" of the paper's arm preset (`arm-24fps.json`, solved once beforehand): both surfaces meshed at its resolution (48), then the file written ([`Solution::gltf`]) |
+//! | `fit_second` | [`crate::topp::fit`] of a 10-unit loop ([`FIT_SCENE`]: an ellipse, cylinder ∩ tilted plane) with every second-order limit (speed, tangential, normal, \|p̈\|, per axis, joints) |
+//! | `fit_jerk` | the same with `jerk` as well (the third-order method) |
 
 use crate::curve::Curve;
 use crate::expr::{Expr, Jet2};
+use crate::gltf::GltfOptions;
 use crate::ik::{solve_sequence, ArmConfig, Target};
 use crate::mesh::Mesher;
 use crate::sampler::{
     linear_targets, march_to, taylor, velocity_targets, FrameTarget, MarchState, Marcher, Sample,
 };
 use crate::scene::Scene;
-use crate::solve::Which;
+use crate::solve::{Solution, Which};
+use crate::topp::FitOptions;
 use crate::Error;
 use glam::DVec3;
 use serde_json::json;
 
 /// The torus preset, the benchmark's scene.
 const TORUS: &str = include_str!("../../../tests/fixtures/presets/torus-plane.json");
+/// The paper's arm preset, the scene of the `gltf` kernel.
+const ARM: &str = include_str!("../../../tests/fixtures/presets/arm-24fps.json");
 
 /// The benchmark scene: the torus preset (`tests/fixtures/presets/torus-plane.json`: R = 1,
 /// tube radius r, cut by a tilted plane) at `fps` for `duration` s, meshes at 64³, the arm
@@ -51,6 +58,22 @@ pub fn scene_json(fps: f64, duration: f64, r: f64) -> String {
     v.to_string()
 }
 
+/// The fit kernels' scene: the cylinder x²/4 + y² = 1 cut by the plane z = 0.3x, a loop of
+/// arc length 10.005, with every second-order limit ([`fit_scene`] adds `jerk`).
+pub const FIT_SCENE: &str = r#"{"surfaces": {"g": "x^2/4 + y^2 - 1", "q": "z - 0.3*x"}, "start": [2, 0, 0.6],
+ "speed": {"knots": [[0, 1], [1, 1]]}, "bounds": [[-2.5, -1.5, -1], [2.5, 1.5, 1]],
+ "limits": {"speed": 1.5, "tangential_acceleration": 2, "normal_acceleration": 1, "acceleration": 2.5,
+  "axis_speed": [1, 0.8, 1], "axis_acceleration": [1.5, 1, 1], "joint_speed": 120, "joint_acceleration": 600}}"#;
+
+/// [`FIT_SCENE`], with `"jerk": 10` when `jerk`.
+pub fn fit_scene(jerk: bool) -> Result<Scene, Error> {
+    let mut v: serde_json::Value = serde_json::from_str(FIT_SCENE).expect("the fit scene is JSON");
+    if jerk {
+        v["limits"]["jerk"] = json!(10);
+    }
+    Scene::from_value(&v)
+}
+
 /// Problem sizes of one benchmark run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sizes {
@@ -64,13 +87,29 @@ pub struct Sizes {
     /// Frames per second and duration of the sequences (fps · duration frames).
     pub fps: f64,
     pub duration: f64,
+    /// Grid intervals and jerk time steps of the fit kernels ([`FitOptions`]).
+    pub fit: FitOptions,
 }
 
 impl Sizes {
     /// The sizes of the real benchmark.
-    pub const FULL: Sizes = Sizes { lattice: 47, mesh: [64, 128], full: [64, 96], fps: 60.0, duration: 4.0 };
+    pub const FULL: Sizes = Sizes {
+        lattice: 47,
+        mesh: [64, 128],
+        full: [64, 96],
+        fps: 60.0,
+        duration: 4.0,
+        fit: FitOptions { intervals: crate::topp::DEFAULT_INTERVALS, steps: crate::topp::jerk::STEPS },
+    };
     /// Tiny sizes for the smoke test (every kernel runs, in milliseconds).
-    pub const SMOKE: Sizes = Sizes { lattice: 8, mesh: [8, 12], full: [8, 10], fps: 10.0, duration: 1.0 };
+    pub const SMOKE: Sizes = Sizes {
+        lattice: 8,
+        mesh: [8, 12],
+        full: [8, 10],
+        fps: 10.0,
+        duration: 1.0,
+        fit: FitOptions { intervals: 40, steps: 40 },
+    };
 }
 
 /// One kernel: its name, the unit it is timed per and how many units one run handles.
@@ -102,6 +141,10 @@ pub struct Bench {
     lin_targets: Vec<FrameTarget>,
     arm: ArmConfig,
     ik_targets: [Vec<Target>; 2],
+    /// The arm preset solved, for the `gltf` kernel.
+    export: Solution,
+    /// [`FIT_SCENE`] without and with `jerk`.
+    fit_scenes: [Scene; 2],
 }
 
 /// A finite checksum of a point (NaN would make every later sum NaN; keep it visible instead).
@@ -158,6 +201,8 @@ impl Bench {
             lin_targets,
             arm: solution.arm.config.clone(),
             ik_targets,
+            export: Scene::from_json_str(ARM)?.solve()?,
+            fit_scenes: [fit_scene(false)?, fit_scene(true)?],
         })
     }
 
@@ -179,6 +224,9 @@ impl Bench {
             k("ik", "frame", 2 * frames, frames as u32),
             k("full_64", "recompute", 1, f0),
             k("full_96", "recompute", 1, f1),
+            k("gltf", "export", 1, self.export.scene.resolution),
+            k("fit_second", "fit", 1, self.sizes.fit.intervals as u32),
+            k("fit_jerk", "fit", 1, self.sizes.fit.steps as u32),
         ]
     }
 
@@ -225,6 +273,9 @@ impl Bench {
             "ik" => Ok(self.ik()),
             "full_64" => self.full(self.sizes.full[0]),
             "full_96" => self.full(self.sizes.full[1]),
+            "gltf" => self.gltf(),
+            "fit_second" => self.fit(0),
+            "fit_jerk" => self.fit(1),
             _ => Err(Error::new(format!("unknown kernel '{name}'"))),
         }
     }
@@ -294,11 +345,23 @@ impl Bench {
         sum
     }
 
+    /// Fit [`FIT_SCENE`] (`which` 1: with jerk); the checksum is the duration plus the knots.
+    fn fit(&self, which: usize) -> Result<f64, Error> {
+        let f = crate::topp::fit(&self.fit_scenes[which], None, &self.sizes.fit)?;
+        Ok(f.duration + f.scene.speed.knots().iter().map(|k| k.t + k.v).sum::<f64>())
+    }
+
     /// Vertex and triangle counts of the g mesh at the first mesh resolution (a cross-check for
     /// the JavaScript mesher, which implements the same algorithm).
     pub fn mesh_counts(&mut self) -> Result<(usize, usize), Error> {
         let m = self.mesher.mesh(&self.curve.g, self.scene.bounds, self.sizes.mesh[0])?;
         Ok((m.positions.len() / 3, m.indices.len() / 3))
+    }
+
+    /// The arm preset's glTF file with surfaces, as `Bundle.gltf` makes it (meshes included).
+    fn gltf(&mut self) -> Result<f64, Error> {
+        let bytes = self.export.gltf(&mut self.mesher, &GltfOptions::default())?;
+        Ok(bytes.len() as f64 + bytes.iter().step_by(97).map(|&b| b as f64).sum::<f64>())
     }
 
     /// A full recompute after a parameter change, as the page's worker does it: `solve`

@@ -11,8 +11,11 @@
 //! - eqs. (2)–(5) the frame k, c: [`curve::Frame`], [`curve::frame_from_jets`];
 //! - eq. (6) v, v̇, s: [`speed`];
 //! - eqs. (7)–(10) the velocity interpolation step: [`sampler`] (`Method::Taylor`);
+//! - eqs. (7)–(8) and the jerk per sample: [`kinematics`]; limits and violations: [`limits`];
+//!   the fastest timing within limits (TOPP): [`topp`];
 //! - the exact-timing method and the "linear" sequence: [`sampler`];
 //! - whole-curve tracing for display: [`trace`]; surface meshes: [`mesh`];
+//! - the exports: BVH [`bvh`], binary glTF [`gltf`] (arm, curve, samples and surfaces);
 //! - the arm (section 2.4): analytic two-bone IK [`ik`], BVH export [`bvh`];
 //! - scene files: [`scene`]; the pipeline, one scene in, everything computed for it out:
 //!   [`solve`] (`Scene::solve` → [`Solution`]).
@@ -26,13 +29,17 @@ pub mod bvh;
 pub mod curve;
 pub mod error;
 pub mod expr;
+pub mod gltf;
 pub mod ik;
+pub mod kinematics;
+pub mod limits;
 pub mod mesh;
 pub mod sampler;
 pub mod scene;
 pub mod solve;
 pub mod speed;
 pub mod surface;
+pub mod topp;
 pub mod trace;
 
 pub use curve::{Curve, Frame};
@@ -40,6 +47,8 @@ pub use error::Error;
 pub use expr::{Expr, ExprError};
 pub use glam;
 pub use ik::{ArmConfig, ArmPose};
+pub use kinematics::Kinematics;
+pub use limits::{LimitKind, Limits, Violation};
 pub use mesh::{Mesh, Mesher};
 pub use sampler::{Method, MethodErrors, Sample, Sampling, SingularPoint};
 pub use scene::Scene;
