@@ -307,6 +307,7 @@ async function run(
       }
       const before = await summary();
       const fields = await fieldValues();
+      const errorsBefore = await fieldErrors();
       const stored = await page.evaluate(() => JSON.parse(localStorage.getItem('velocurve:v1') ?? '{}'));
       if (to) await page.goto(to);
       await page.reload();
@@ -320,7 +321,10 @@ async function run(
       try {
         if (!fast) {
           assert.deepEqual(after.scene, before.scene, 'the valid scene');
-          assert.deepEqual(after.error, before.error, 'the errors');
+          // A message about a refused file is the page's, not the draft's: a reload shows the
+          // draft's errors only.
+          if (before.pageMessage) assert.deepEqual(await fieldErrors(), errorsBefore, 'the field errors');
+          else assert.deepEqual(after.error, before.error, 'the errors');
           if (!before.playing) assert.equal(after.view.frame, before.view.frame, 'the frame');
           // The camera comes back as the page saved it (saved 250 ms after it comes to rest).
           const cam = (v) => [...(v?.camera?.p ?? []), ...(v?.camera?.t ?? [])];

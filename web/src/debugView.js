@@ -51,6 +51,7 @@ export function installDebugView(get) {
           busy: client.busy,
           error: $('error').hidden ? '' : $('error').textContent,
           notice: $('notice').hidden ? '' : $('notice').textContent,
+          pageMessage: session.pageMessage,
           scene: session.valid && structuredClone(session.valid),
           draft: session.draft && structuredClone(session.draft),
           count: current?.count ?? 0,

@@ -24,6 +24,7 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
   let revision = 0;
   let fieldErrors = new Map(); // field key → message
   let general = ''; // the error that belongs to no one field
+  let pageMessage = false; // general is the page's own message (session.fail), not the draft's
   const locks = { bounds: false, arm: false };
   let lastRevert = false; // how the draft was last sent (an edit, or a whole scene)
 
@@ -75,6 +76,7 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
       }
     }
     revision++;
+    if (!refresh) pageMessage = false;
     // A refresh (the same draft on a new worker) keeps the messages shown, also one of the page
     // itself (an unreadable file), found by the soak: a refresh must change nothing.
     const shown = refresh ? { fieldErrors, general } : null;
@@ -139,10 +141,16 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
     refresh() {
       return draft ? submit({ revert: lastRevert, refresh: true }) : Promise.resolve({ stale: true });
     },
-    /** A message of the page itself (an unreadable file): shown as the general error. */
+    /** A message of the page itself (an unreadable file): shown as the general error until the
+     * next compute. It is about the file, not the draft: a reload does not bring it back. */
     fail(message) {
       general = message;
+      pageMessage = true;
       showFieldErrors(fieldErrors, general, alertEl);
+    },
+    /** Whether the general error shown is the page's own (see fail). */
+    get pageMessage() {
+      return pageMessage;
     },
   };
 }
