@@ -1,7 +1,7 @@
 // The main thread's side of the worker (web/src/worker.js). compute() posts {id, sceneJson};
 // at most one compute is in flight and at most one waits behind it (the newest: a drag that
 // outruns the core skips intermediate scenes). A response older than the newest request is
-// stale: it resolves {stale: true} and is not drawn.
+// stale: it resolves {stale: true} and is not drawn. cancel() stops a compute (a new worker).
 //
 // The worker may die: a wasm trap (the worker answers {fatal} and closes itself: a trapped
 // instance is not trusted again), an uncaught error ('error'), a message that cannot be read
@@ -137,15 +137,18 @@ export function createClient({ onBusy = () => {}, onRestart = () => {}, watchdog
     busy();
   }
 
-  /** Replace the worker and send again what it had not answered. */
-  function restart(reason, { hung = false } = {}) {
+  /** Replace the worker and send again what it had not answered. A cancel (see `cancel`) is
+   * not a failure: it is neither counted nor reported. */
+  function restart(reason, { hung = false, cancelled = false } = {}) {
     clearTimeout(watchdog);
     const old = worker;
     worker = null;
     generation++; // the old worker's messages, errors and lock are ignored from now on
     old?.terminate();
-    restarts++;
-    failuresInARow++;
+    if (!cancelled) {
+      restarts++;
+      failuresInARow++;
+    }
     const lost = `the computing worker stopped (${reason})`;
     if (failuresInARow > MAX_RESTARTS_IN_A_ROW) {
       // Do not loop: answer everything with the error; the next request starts a worker again.
@@ -191,7 +194,20 @@ export function createClient({ onBusy = () => {}, onRestart = () => {}, watchdog
     }
     armWatchdog();
     busy();
-    onRestart({ reason, resent, hung, gaveUp: false });
+    if (!cancelled) onRestart({ reason, resent, hung, gaveUp: false });
+  }
+
+  /** Stop the compute in flight and the one queued (a scene that takes too long): the worker is
+   * replaced by a new one, both resolve {cancelled: true}, and pending exports are sent again.
+   * False when nothing was computing. */
+  function cancel() {
+    if (!inFlight && !queued) return false;
+    inFlight?.req.resolve({ cancelled: true });
+    queued?.resolve({ cancelled: true });
+    inFlight = queued = null;
+    newest = nextId; // an answer still on its way is stale
+    restart('cancelled', { cancelled: true });
+    return true;
   }
 
   function ensureWorker() {
@@ -266,6 +282,7 @@ export function createClient({ onBusy = () => {}, onRestart = () => {}, watchdog
 
   return {
     compute,
+    cancel,
     exportText,
     layout,
     memory,

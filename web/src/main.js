@@ -28,8 +28,11 @@ import { PAGE_METHOD } from './panel.js';
 import { applyArcTable } from './arcTable.js';
 import { isEmbed } from './embed.js';
 import { wireTeaching } from './teaching.js';
+import { createProgress } from './progress.js';
 
 const $ = (id) => document.getElementById(id);
+/** Records per sequence that frame the camera (frameCamera). */
+const FRAMING_RECORDS = 4000;
 const body = document.body;
 
 // Display settings (lil-gui); changes touch materials and visibility only.
@@ -47,8 +50,17 @@ const display = {
 
 async function main() {
   let session = null; // created below; the worker may die before
+  // Cancel (after 200 ms of computing): stop the worker, keep the scene drawn and its draft.
+  const progress = createProgress($('busy'), {
+    onCancel() {
+      if (!client.cancel()) return;
+      session?.revert();
+      notice('Cancelled: the scene shown is the last one computed.');
+    },
+  });
   const client = createClient({
     onBusy(b) {
+      progress(b);
       // The drawing of an answer runs after this callback: report idle once it is done.
       if (b) body.dataset.busy = 'true';
       else setTimeout(() => (body.dataset.busy = String(client.busy)), 0);
@@ -379,7 +391,11 @@ async function main() {
 
   /** Fit the camera to what matters: the curve inside the bounds, the samples, the arm. */
   function frameCamera(b) {
-    const arrays = [...(b.components ?? []), b.velocity.positions, b.linear.positions];
+    const arrays = [
+      ...(b.components ?? []),
+      records(b.velocity.positions, 3, 3),
+      records(b.linear.positions, 3, 3),
+    ];
     const size = (list) => {
       const box = new THREE.Box3();
       const v = new THREE.Vector3();
@@ -392,7 +408,7 @@ async function main() {
     if (arm) {
       // The joints' xyz of every frame (the fields before Reached).
       const A = layout.arm;
-      const withArm = [...arrays, arm.filter((_, i) => i % A.Stride < A.Reached)];
+      const withArm = [...arrays, records(arm, A.Stride, A.Reached)];
       if (size(withArm) <= 1.6 * size(arrays)) arrays.splice(0, arrays.length, ...withArm);
     }
     if (!views.fitPoints(arrays)) {
@@ -403,6 +419,20 @@ async function main() {
       ]);
     }
     saveViewSoon();
+  }
+
+  /** The first `width` numbers of each `stride`-long record of `a`, for at most FRAMING_RECORDS
+   * records spread evenly (the first and last included): a 100,000-frame scene is framed from
+   * its samples' shape, not from every sample (the page's main thread stays free). */
+  function records(a, stride, width) {
+    const n = Math.floor(a.length / stride);
+    const k = Math.max(1, Math.ceil(n / FRAMING_RECORDS));
+    const picks = [];
+    for (let i = 0; i < n; i += k) picks.push(i);
+    if (n && picks[picks.length - 1] !== n - 1) picks.push(n - 1);
+    const out = new Float64Array(picks.length * width);
+    picks.forEach((r, j) => out.set(a.subarray(r * stride, r * stride + width), j * width));
+    return out;
   }
 
   // ---- lil-gui: display toggles and the mesh resolution -------------------------------------

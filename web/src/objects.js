@@ -36,11 +36,41 @@ const LIGHT = {
 /** Curve lines kept ready: the core traces at most 64 components (trace::MAX_COMPONENTS). */
 const MAX_COMPONENTS = 64;
 const MAX_SINGULAR = 64;
-/** Most sample markers drawn per sequence (and ghosts): a longer sequence shows every k-th
- * sample, plus the current one. At that density the markers overlap anyway; drawing all of
- * them (100,000 frames: 200,000 spheres, 300,000 with the ghosts of a Taylor method) made one
- * frame of software WebGL take over a minute, found by the soak (tests/soak). */
+/** Sequences up to this many samples draw a marker for every sample. */
+const ALL_MARKERS = 1000;
+/** Most sample markers drawn per sequence (and ghosts). */
 export const MAX_MARKERS = 4000;
+
+/** The samples of `xyz` (flat triples) that get a marker: all of them for up to ALL_MARKERS;
+ * beyond, a sample is skipped while it lies closer than `gap` to the last one kept (unless its
+ * `flag` differs, e.g. an unreached target) — spheres of radius 2·gap that close overlap into the
+ * same tube on screen — and if that still leaves more than MAX_MARKERS, the gap is widened.
+ * Found by the soak and measured (bench/heavy.mjs): 100,001 samples drew 4000 spheres per view,
+ * 1.3 million triangles that kept software WebGL busy for seconds per frame. */
+export function markerSamples(xyz, gap, flag = null) {
+  const all = xyz.length / 3;
+  if (all <= ALL_MARKERS) return null; // every sample
+  let kept = [];
+  // Each pass with a wider gap (at most a few: the count falls about as the gap grows).
+  for (let pass = 0, g = gap; pass < 4; pass++, g *= (1.1 * kept.length) / MAX_MARKERS) {
+    kept = [0];
+    let last = 0;
+    const g2 = g * g;
+    for (let i = 1; i < all; i++) {
+      const dx = xyz[3 * i] - xyz[3 * last];
+      const dy = xyz[3 * i + 1] - xyz[3 * last + 1];
+      const dz = xyz[3 * i + 2] - xyz[3 * last + 2];
+      if (dx * dx + dy * dy + dz * dz >= g2 || i === all - 1 || (flag && flag[i] !== flag[last])) {
+        kept.push(i);
+        last = i;
+      }
+    }
+    if (kept.length <= MAX_MARKERS) return Int32Array.from(kept);
+  }
+  // Flags changing everywhere: every k-th.
+  const k = Math.ceil(kept.length / MAX_MARKERS);
+  return Int32Array.from(kept.filter((_, j) => j % k === 0 || j === kept.length - 1));
+}
 
 function surfaceMaterial(color) {
   return new THREE.MeshLambertMaterial({
@@ -137,7 +167,9 @@ export function createObjects(scene) {
   ]) {
     markers[name] = markerMesh(markerGeo, markerMat, 256, layer);
     scene.add(markers[name]);
-    seq[name] = { xyz: new Float64Array(0), unreached: null, current: -1, k: 1, shown: 0 };
+    // kept: the samples with a marker (null: all); slot: sample → its instance (−1: none), or
+    // null; a current sample without one is drawn in an extra instance after the others.
+    seq[name] = { xyz: new Float64Array(0), unreached: null, current: -1, kept: null, slot: null };
   }
   let radius = 0.01;
 
@@ -152,12 +184,11 @@ export function createObjects(scene) {
   ghosts.count = 0;
   scene.add(ghosts);
 
-  /** Ghost markers at `xyz` (the exact samples; every k-th beyond MAX_MARKERS), or none when
+  /** Ghost markers at `xyz` (the exact samples; thinned as markerSamples says), or none when
    * `xyz` is null. */
   function setGhosts(xyz, r) {
-    const all = xyz ? xyz.length / 3 : 0;
-    const k = Math.max(1, Math.ceil(all / MAX_MARKERS));
-    const n = Math.ceil(all / k);
+    const kept = xyz ? markerSamples(xyz, 0.5 * r) : null;
+    const n = kept ? kept.length : xyz ? xyz.length / 3 : 0;
     if (ghosts.instanceMatrix.count < n) {
       const bigger = markerMesh(ghosts.geometry, ghostMat, Math.max(n, 2 * ghosts.instanceMatrix.count), 0);
       bigger.layers.mask = ghosts.layers.mask;
@@ -167,7 +198,7 @@ export function createObjects(scene) {
       ghosts = bigger;
     }
     for (let i = 0; i < n; i++) {
-      const j = 3 * i * k;
+      const j = 3 * (kept ? kept[i] : i);
       m4.makeScale(r, r, r).setPosition(xyz[j], xyz[j + 1], xyz[j + 2]);
       ghosts.setMatrixAt(i, m4);
     }
@@ -216,9 +247,8 @@ export function createObjects(scene) {
   const m4 = new THREE.Matrix4();
   const color = new THREE.Color();
 
-  /** Draw sample `i` of sequence `name` in instance `slot`: sample i·k is instance i, and with
-   * k > 1 (a long sequence) the current sample gets an instance of its own after the others. */
-  function placeMarker(name, i, highlighted, slot = i / seq[name].k) {
+  /** Draw sample `i` of sequence `name` in instance `slot` (default: its own). */
+  function placeMarker(name, i, highlighted, slot = seq[name].slot ? seq[name].slot[i] : i) {
     const s = seq[name];
     const r = highlighted ? radius * 1.7 : radius;
     const p = s.xyz;
@@ -231,14 +261,21 @@ export function createObjects(scene) {
     mesh.setColorAt(slot, color.setHex(hex));
   }
 
-  /** Place one marker per sample of sequence `name` (xyz Float64Array). `unreached`
-   * (Uint8Array or null) marks the frames whose target the arm cannot reach. */
+  /** The instances drawn for sequence `s`: its markers, plus the extra one of a current sample
+   * that has none. */
+  const instances = (s) => {
+    const shown = s.kept ? s.kept.length : s.xyz.length / 3;
+    return s.current >= 0 && s.slot && s.slot[s.current] < 0 ? shown + 1 : shown;
+  };
+
+  /** Place the markers of sequence `name` (xyz Float64Array; thinned for long sequences, see
+   * markerSamples). `unreached` (Uint8Array or null) marks the frames whose target the arm
+   * cannot reach. */
   function setMarkers(name, xyz, r, unreached = null) {
     radius = r;
     const all = xyz.length / 3;
-    const k = Math.max(1, Math.ceil(all / MAX_MARKERS));
-    const shown = Math.ceil(all / k);
-    const n = k > 1 ? shown + 1 : shown; // the current sample's own instance
+    const kept = markerSamples(xyz, 0.5 * r, unreached);
+    const n = kept ? kept.length + 1 : all;
     let mesh = markers[name];
     if (mesh.instanceMatrix.count < n) {
       const bigger = markerMesh(markerGeo, markerMat, Math.max(n, 2 * mesh.instanceMatrix.count), 0);
@@ -252,12 +289,17 @@ export function createObjects(scene) {
     const s = seq[name];
     s.xyz = xyz;
     s.unreached = unreached;
-    s.k = k;
-    s.shown = shown;
+    s.kept = kept;
+    s.slot = null;
+    if (kept) {
+      s.slot = new Int32Array(all).fill(-1);
+      kept.forEach((i, j) => (s.slot[i] = j));
+    }
     if (s.current >= all) s.current = -1;
-    for (let i = 0; i < shown; i++) placeMarker(name, i * k, k === 1 && i === s.current);
-    mesh.count = k > 1 && s.current >= 0 ? n : shown;
-    if (k > 1 && s.current >= 0) placeMarker(name, s.current, true, shown);
+    if (kept) kept.forEach((i) => placeMarker(name, i, i === s.current));
+    else for (let i = 0; i < all; i++) placeMarker(name, i, i === s.current);
+    if (kept && s.current >= 0 && s.slot[s.current] < 0) placeMarker(name, s.current, true, kept.length);
+    mesh.count = instances(s);
     mesh.instanceMatrix.needsUpdate = true;
     mesh.instanceColor.needsUpdate = true;
   }
@@ -268,16 +310,12 @@ export function createObjects(scene) {
       const s = seq[name];
       const count = s.xyz.length / 3;
       if (s.current === n) continue;
-      if (s.k === 1) {
-        if (s.current >= 0 && s.current < count) placeMarker(name, s.current, false);
-        s.current = n < count ? n : -1;
-        if (s.current >= 0) placeMarker(name, s.current, true);
-      } else {
-        // A long sequence: the current sample has the instance after the thinned-out ones.
-        s.current = n >= 0 && n < count ? n : -1;
-        if (s.current >= 0) placeMarker(name, s.current, true, s.shown);
-        markers[name].count = s.current >= 0 ? s.shown + 1 : s.shown;
-      }
+      const has = (i) => i >= 0 && i < count && (!s.slot || s.slot[i] >= 0);
+      if (has(s.current)) placeMarker(name, s.current, false);
+      s.current = n >= 0 && n < count ? n : -1;
+      if (has(s.current)) placeMarker(name, s.current, true);
+      else if (s.current >= 0) placeMarker(name, s.current, true, s.kept.length);
+      markers[name].count = instances(s);
       markers[name].instanceMatrix.needsUpdate = true;
       markers[name].instanceColor.needsUpdate = true;
     }

@@ -27,6 +27,7 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
   let pageMessage = false; // general is the page's own message (session.fail), not the draft's
   const locks = { bounds: false, arm: false };
   let lastRevert = false; // how the draft was last sent (an edit, or a whole scene)
+  let drawnState = null; // {draft, fieldErrors, general, locks} of the scene drawn, for revert()
 
   function render() {
     try {
@@ -63,7 +64,7 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
     let res;
     for (let i = 0; ; i++) {
       res = await client.compute(sceneText(sent), () => drawn);
-      if (res.stale) return res;
+      if (res.stale || res.cancelled) return res;
       if (res.error === undefined) break;
       const key = revert && valid && i < MAX_REVERTS ? fieldKey(res.field) : null;
       if (key === null || errors.has(key)) break;
@@ -97,12 +98,20 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
       showFieldErrors(fieldErrors, general, alertEl);
       text = sceneText(sent);
       valid = res.bundle.scene;
+      // An automatic box or arm stays automatic (the core writes "auto" for the box, the arm it
+      // placed for the arm): in the draft, in storage and in share links, so that a reload or a
+      // link keeps Arm → Auto ticked (found by the soak, seed 3).
+      if (sent.arm === 'auto') valid = { ...valid, arm: 'auto' };
       // The draft: the valid scene as the core normalised it, with the bad fields as typed.
       let d = structuredClone(valid);
       for (const key of errors.keys()) d = withAt(d, key, getAt(user, key));
-      // An automatic box or arm stays automatic in the draft (the core writes "auto" for the box).
-      if (sent.arm === 'auto') d.arm = 'auto';
       draft = d;
+      drawnState = {
+        draft: structuredClone(d),
+        fieldErrors: new Map(fieldErrors),
+        general,
+        locks: { ...locks },
+      };
       render();
       saveValid(valid);
       if (errors.size) saveDraft(draft, valid);
@@ -140,6 +149,20 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
     /** Compute the draft again (a new worker after the old one died): same fields, same errors. */
     refresh() {
       return draft ? submit({ revert: lastRevert, refresh: true }) : Promise.resolve({ stale: true });
+    },
+    /** Back to the scene drawn (after a Cancel): its draft, messages and locks, in the form and
+     * in storage. Nothing is computed: the drawn scene is still the page's. */
+    revert() {
+      if (!drawnState) return;
+      draft = structuredClone(drawnState.draft);
+      fieldErrors = new Map(drawnState.fieldErrors);
+      general = drawnState.general;
+      pageMessage = false;
+      Object.assign(locks, drawnState.locks);
+      showFieldErrors(fieldErrors, general, alertEl);
+      render();
+      saveValid(valid);
+      if (fieldErrors.size) saveDraft(draft, valid);
     },
     /** A message of the page itself (an unreadable file): shown as the general error until the
      * next compute. It is about the file, not the draft: a reload does not bring it back. */

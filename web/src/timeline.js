@@ -30,11 +30,31 @@ export function createTimeline(root, { onFrame, onTiming }) {
   let playing = false;
   let clock = 0; // seconds of scene time since frame 0, while playing
   let last = -1; // previous tick time (ms)
+  // Displayed frames per second while playing (over the last second), against the scene's
+  // frames per second × rate: playback keeps real time and skips frames it cannot show.
+  let shownSince = -1;
+  let shownCount = 0;
+  let skipping = '';
 
   function showFrame() {
     slider.value = String(frame);
-    readout.textContent = `frame ${frame} / ${count - 1} · t = ${(frame / fps).toFixed(3)} s`;
+    readout.textContent = `frame ${frame} / ${count - 1} · t = ${(frame / fps).toFixed(3)} s${skipping}`;
     onFrame(frame);
+  }
+
+  /** Count a displayed frame at `now` (ms); once a second, say whether frames are skipped. */
+  function countShown(now) {
+    if (shownSince < 0) ((shownSince = now), (shownCount = 0));
+    shownCount++;
+    if (now - shownSince < 1000) return;
+    const shownRate = (1000 * shownCount) / (now - shownSince);
+    const sceneRate = fps * parseFloat(rate.value);
+    skipping =
+      shownRate < 0.9 * sceneRate
+        ? ` · showing ${shownRate.toFixed(0)} of ${sceneRate.toFixed(0)} frames/s (real time kept)`
+        : '';
+    shownSince = now;
+    shownCount = 0;
   }
 
   function setFrame(n) {
@@ -53,12 +73,18 @@ export function createTimeline(root, { onFrame, onTiming }) {
       clock = frame / fps;
       last = -1;
     }
+    shownSince = -1;
+    if (!p && skipping) {
+      skipping = '';
+      showFrame();
+    }
   }
 
   function tick(now) {
     if (!playing) return;
     if (last < 0) last = now;
-    const dt = Math.min((now - last) / 1000, 0.25); // a hidden tab does not jump
+    // Real time, however long a frame took to draw (a hidden tab restarts the clock instead).
+    const dt = (now - last) / 1000;
     last = now;
     clock += dt * parseFloat(rate.value);
     let f = Math.floor(clock * fps + 1e-9);
@@ -73,9 +99,11 @@ export function createTimeline(root, { onFrame, onTiming }) {
     }
     if (f !== frame) {
       frame = f;
+      countShown(now);
       showFrame();
     }
   }
+  document.addEventListener('visibilitychange', () => (last = -1));
 
   /** A new scene: samples per sequence, fps and duration. Keeps the frame when it fits. */
   function setTiming(c, f, duration) {
