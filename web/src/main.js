@@ -582,6 +582,12 @@ async function main() {
       saved.draftBase === sceneText(valid) &&
       sceneText(saved.draft) !== sceneText(valid)
     ) {
+      // With the locks it was typed with: a typed (locked) arm keeps its own errors instead of
+      // following a curve edit that failed (found by the soak, seed 4).
+      if (view?.locks) {
+        session.locks.bounds = Boolean(view.locks.bounds);
+        session.locks.arm = Boolean(view.locks.arm);
+      }
       await session.load(saved.draft, { revert: true, keepLocks: true });
     }
     if (view) applyView(view);

@@ -252,16 +252,18 @@ self.onmessage = async ({ data: msg }) => {
   try {
     const core = await ready;
     if (msg.type === 'compute') {
+      if (armed.close > 0) {
+        // Gone before answering, whatever the answer would have been (a scene the core refuses
+        // too: found by the soak, seed 2, where every compute of the edit was an error).
+        armed.close = 0;
+        self.close();
+        return;
+      }
       const bundle = compute(core, msg);
       if (armed.hang > 0) {
         const until = performance.now() + armed.hang;
         armed.hang = 0;
         while (performance.now() < until);
-      }
-      if (armed.close > 0) {
-        armed.close = 0;
-        self.close(); // computed, but gone before answering
-        return;
       }
       self.postMessage({ id: msg.id, bundle }, [...transferables(bundle)]);
     } else if (msg.type === 'memory') {
