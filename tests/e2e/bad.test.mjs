@@ -56,7 +56,7 @@ test('every bad scene shows its message and keeps the last valid scene', async (
     const st = await pageState(page);
     assert.deepEqual(st.velocity, valid.velocity, `${name}: the last valid scene must stay drawn`);
   }
-  // The last valid scene stays saved (the bad import is kept only as the draft, as typing is).
+  // The last valid scene stays saved (a refused import is not even kept as the draft: it was refused as a whole).
   assert.deepEqual(await savedScene(), saved, 'the saved valid scene is untouched');
   assert.deepEqual(errors, [], `console errors: ${errors.join(' | ')}`);
   await page.close();

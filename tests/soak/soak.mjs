@@ -356,7 +356,7 @@ async function run(
         }
         fail(
           'reload',
-          `${fast ? 'a reload during an edit' : link ? `a ${link} share link` : 'a reload'} changed ${e.message}${why}`,
+          `${fast ? 'a reload during an edit' : link ? `a ${link} share link` : 'a reload'} changed ${e.message}${why}${after.notice ? ` (the page's notice: ${after.notice})` : ''}`,
         );
       }
       await checkTyped(ctx, 'after a reload');

@@ -342,7 +342,9 @@ async function main() {
     let out = 0;
     for (const p of [b.velocity.positions, b.linear.positions]) {
       for (let i = 0; i + 2 < p.length; i += 3) {
-        const [x, y, z] = [p[i], p[i + 1], p[i + 2]];
+        const x = p[i];
+        const y = p[i + 1];
+        const z = p[i + 2];
         if (x < x0 - eps || x > x1 + eps || y < y0 - eps || y > y1 + eps || z < z0 - eps || z > z1 + eps)
           out++;
       }
@@ -598,12 +600,15 @@ async function main() {
     }
     // Performance marks read by the benchmark (bench/page.mjs): the first rendered frame, and the
     // main-thread time of every animation frame.
+    // The per-frame measures only when the benchmark's probe is installed (bench/run.mjs, before
+    // the page's scripts): otherwise a long session would keep one entry per frame for ever.
     let first = true;
+    const measured = Boolean(window.__vcProbe);
     views.renderer.setAnimationLoop((now) => {
       const t0 = performance.now();
       timeline.tick(now);
       views.update();
-      performance.measure('velocurve:frame', { start: t0, end: performance.now() });
+      if (measured) performance.measure('velocurve:frame', { start: t0, end: performance.now() });
       if (first) {
         first = false;
         performance.mark('velocurve:first-frame');

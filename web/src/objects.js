@@ -245,7 +245,10 @@ export function createObjects(scene) {
   }
 
   const m4 = new THREE.Matrix4();
-  const color = new THREE.Color();
+  // One Color per hex value: THREE.Color.setHex converts from sRGB each time (measurable over
+  // thousands of markers).
+  const colors = new Map();
+  const colorOf = (hex) => colors.get(hex) ?? colors.set(hex, new THREE.Color(hex)).get(hex);
 
   /** Draw sample `i` of sequence `name` in instance `slot` (default: its own). */
   function placeMarker(name, i, highlighted, slot = seq[name].slot ? seq[name].slot[i] : i) {
@@ -258,7 +261,7 @@ export function createObjects(scene) {
     let hex = COLORS[name];
     if (s.unreached && s.unreached[i]) hex = COLORS.unreached;
     if (highlighted) hex = s.unreached && s.unreached[i] ? COLORS.unreached : COLORS.current;
-    mesh.setColorAt(slot, color.setHex(hex));
+    mesh.setColorAt(slot, colorOf(hex));
   }
 
   /** The instances drawn for sequence `s`: its markers, plus the extra one of a current sample

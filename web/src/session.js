@@ -56,7 +56,7 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
   /** Send the draft; draw the answer unless a newer edit superseded it. With `revert`, a bad
    * field is shown at its input and the rest computed with its last valid value.
    * Resolves the client's answer ({bundle} | {error, field} | {stale}). */
-  async function submit({ reframe = false, revert = false, refresh = false } = {}) {
+  async function submit({ reframe = false, revert = false, refresh = false, whole = null } = {}) {
     lastRevert = revert;
     const user = draft;
     let sent = draft;
@@ -81,7 +81,21 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
     // A refresh (the same draft on a new worker) keeps the messages shown, also one of the page
     // itself (an unreadable file), found by the soak: a refresh must change nothing.
     const shown = refresh ? { fieldErrors, general } : null;
-    if (res.error !== undefined) {
+    if (res.error !== undefined && whole) {
+      // A whole scene (a file, a link, an embedding page) refused as a whole: the form goes back
+      // to what it showed, with the message; it is about that scene, not the draft, so nothing
+      // is saved and a reload does not bring it back (found by the soak, seed 2: a refused
+      // import was saved as the draft and a reload then took it field by field).
+      draft = whole.draft;
+      Object.assign(locks, whole.locks);
+      lastRevert = true;
+      fieldErrors = whole.fieldErrors;
+      general = res.error;
+      pageMessage = true;
+      showFieldErrors(fieldErrors, general, alertEl);
+      if (draft) render();
+      onError(res);
+    } else if (res.error !== undefined) {
       // Nothing to compute: the last valid scene stays drawn, the draft keeps what was typed.
       fieldErrors = revert ? errors : new Map();
       const key = fieldKey(res.field);
@@ -124,10 +138,12 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
   /** Replace the draft with a whole scene (preset, import, share link, start-up). A draft saved
    * from editing is loaded with `revert`, so that its bad fields show where they were typed. */
   function load(scene, { reframe = false, revert = false, keepLocks = false } = {}) {
+    // Without `revert` the scene is taken or refused as a whole (see submit).
+    const whole = revert ? null : { draft, locks: { ...locks }, fieldErrors };
     draft = scene;
     if (!keepLocks) locks.bounds = locks.arm = false;
     render();
-    return submit({ reframe, revert });
+    return submit({ reframe, revert, whole });
   }
 
   return {
