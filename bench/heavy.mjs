@@ -108,7 +108,7 @@ export async function measureHeavy({
     for (const [k, v] of Object.entries(chromiumRss(browserPid))) rssMax[k] = Math.max(rssMax[k] ?? 0, v);
   }
   const r = await page.evaluate(
-    ([m, pm]) => {
+    ([m, pm, fps]) => {
       const shown = window.__shown;
       const [f0, t0] = shown[0] ?? [0, 0];
       const [f1, t1] = shown[shown.length - 1] ?? [0, 0];
@@ -128,7 +128,7 @@ export async function measureHeavy({
         jsHeapMiB: Math.round(performance.memory?.usedJSHeapSize / 2 ** 20),
       };
     },
-    [mark, playMark],
+    [mark, playMark, fps],
   );
   const wasm = await page.evaluate(() => window.__velocurve.summary.wasmMemory);
   const result = {

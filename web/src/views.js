@@ -49,11 +49,19 @@ export function createViews(
     { x: 0, y: 0, w: 1, h: 1 },
   ];
 
+  // The drawing buffer's size: resized only when it changes (setting a canvas's width, even to
+  // the same value, reallocates its buffer: software WebGL spent seconds per frame in it while a
+  // long scene played and the page's layout kept calling this, bench/heavy.mjs).
+  let size = null;
   function layout() {
     const w = canvas.clientWidth;
     const h = canvas.clientHeight;
-    renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
-    renderer.setSize(w, h, false);
+    const ratio = Math.min(window.devicePixelRatio || 1, 2);
+    if (!size || size.w !== w || size.h !== h || size.ratio !== ratio) {
+      renderer.setPixelRatio(ratio);
+      renderer.setSize(w, h, false);
+      size = { w, h, ratio };
+    }
     const stacked = stackedWhen(w, h);
     if (stacked) {
       rects[0] = { x: 0, y: 0, w, h: Math.floor(h / 2) };
@@ -263,6 +271,7 @@ export function createViews(
     renderer.setClearColor(clear, 1);
     const keep = refit;
     refit = null; // the camera stays where it is
+    size = null; // the buffer was resized for the snapshot
     layout();
     refit = keep;
     render();
