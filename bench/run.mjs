@@ -9,6 +9,7 @@
 //   --pkg DIR                     time another build of the wasm package (a folder under the
 //                                 repository root, e.g. target/pkg-simd) instead of web/pkg
 //   --no-page                     skip the page numbers (step 4)
+//   --no-heavy                    skip the heaviest scene (bench/heavy.mjs: fps 1000 × 100 s)
 //   --kernel a,b                  only these kernels (for experiments; implies --no-page)
 //
 // 1. native: the release bench binary (rust/cli/examples/bench.rs) on the kernels of
@@ -25,6 +26,7 @@ import path from 'node:path';
 import zlib from 'node:zlib';
 import { fileURLToPath } from 'node:url';
 import { launch, startServer } from '../tests/e2e/harness.mjs';
+import { measureHeavy } from './heavy.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const argv = process.argv.slice(2);
@@ -659,6 +661,16 @@ function printTable(rows, br, page, budgetRows) {
         (pb.page_measures_ms_median !== null ? `; page measures ${fmtMs(pb.page_measures_ms_median)}` : '') +
         `; ${pb.long_tasks} long tasks`,
     );
+    const h = page.heavy;
+    if (h && !h.error)
+      lines.push(
+        `page: ${h.scene} at ${h.viewport}: ${h.count} frames computed and drawn in ${fmtMs(h.computeMs)}, ` +
+          `long tasks ${h.longTasksComputeMs.join(', ') || 'none'} ms while computing, ` +
+          `${h.longTasksPlayMs.join(', ') || 'none'} ms while playing; Play answers in ${fmtMs(h.playClickMs)}; ` +
+          `${h.shownPerSecond.toFixed(1)} frames shown per s, ${h.sceneSecondsPerSecond.toFixed(3)} scene s per s; ` +
+          `renderer process ${h.rssMaxMiB.renderer} MiB (JS heap ${h.jsHeapMiB}, wasm ${h.wasmMiB}), GPU process ${h.rssMaxMiB['gpu-process']} MiB`,
+      );
+    else if (h) lines.push(`page: heavy scene: ${h.error}`);
     if (page.profile?.top) {
       lines.push(
         `page: main-thread CPU profile during playback (${page.profile.build}): ${fmtMs(page.profile.busy_ms)} busy in ${fmtMs(page.profile.window_ms)}; most self time:`,
@@ -718,6 +730,15 @@ async function main() {
     } catch (e) {
       page = { error: e.message.split('\n')[0] };
       log(`page: ${page.error}`);
+    }
+    // The heaviest scene the file format accepts (issue 15), in a browser of its own.
+    if (page && !page.error && !SMOKE && !flag('--no-heavy')) {
+      try {
+        page.heavy = await measureHeavy({ dist: buildPage().dir });
+      } catch (e) {
+        page.heavy = { error: e.message.split('\n')[0] };
+        log(`heavy scene: ${page.heavy.error}`);
+      }
     }
   } finally {
     await browser.close();
