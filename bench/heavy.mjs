@@ -6,7 +6,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
-import { launch, startServer, DIST, PRESET_DIR } from '../tests/e2e/harness.mjs';
+import { launch, startServer, DIST, PRESET_DIR, recordShownFrames } from '../tests/e2e/harness.mjs';
 
 /** Resident memory (bytes) of the Chromium processes below `rootPid`, by kind (--type=…:
  * renderer, gpu-process, utility; the browser itself as 'browser'). The page — its DOM, JS heap,
@@ -90,15 +90,7 @@ export async function measureHeavy({
   const computeMs = Date.now() - t0;
   await page.waitForTimeout(500);
   const count = await page.evaluate(() => window.__velocurve.summary.count);
-  // Every frame shown during playback, with its time (the readout changes in the tick).
-  await page.evaluate(() => {
-    window.__shown = [];
-    const el = document.querySelector('[data-tl=readout]');
-    new MutationObserver(() => {
-      const m = /^frame (\d+)/.exec(el.textContent);
-      if (m) window.__shown.push([Number(m[1]), performance.now()]);
-    }).observe(el, { childList: true, characterData: true, subtree: true });
-  });
+  await recordShownFrames(page);
   // Play: from the click to its handling and the next paint (Event Timing).
   const playMark = await page.evaluate(() => performance.now());
   await page.click('[data-tl=play]');

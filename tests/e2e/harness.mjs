@@ -135,6 +135,19 @@ export function pageState(page) {
   return page.evaluate(() => window.__velocurve.state);
 }
 
+/** From now on, record every frame the timeline shows with the time it was shown at, as
+ * [frame, performance.now()] in window.__shown (the readout changes in the timeline's tick). */
+export function recordShownFrames(page) {
+  return page.evaluate(() => {
+    window.__shown = [];
+    const el = document.querySelector('[data-tl=readout]');
+    new MutationObserver(() => {
+      const m = /^frame (\d+)/.exec(el.textContent);
+      if (m) window.__shown.push([Number(m[1]), performance.now()]);
+    }).observe(el, { childList: true, characterData: true, subtree: true });
+  });
+}
+
 /** The page's recompute counter (body[data-revision]). */
 export async function revision(page) {
   return Number(await page.evaluate(() => document.body.dataset.revision));

@@ -7,7 +7,15 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { pageState, choosePreset, useBrowser, waitForRecompute, revision, PRESET_DIR } from './harness.mjs';
+import {
+  pageState,
+  choosePreset,
+  useBrowser,
+  waitForRecompute,
+  revision,
+  recordShownFrames,
+  PRESET_DIR,
+} from './harness.mjs';
 import { markerSamples, MAX_MARKERS } from '../../web/src/objects.js';
 
 let page, errors;
@@ -92,15 +100,7 @@ test('100,001 frames: every frame reachable, playback keeps real time and says i
     el.value = '0';
     el.dispatchEvent(new Event('input', { bubbles: true }));
   });
-  // Every frame shown, with the time it was shown at (the readout changes in the tick).
-  await page.evaluate(() => {
-    window.__shown = [];
-    const el = document.querySelector('[data-tl=readout]');
-    new MutationObserver(() => {
-      const m = /^frame (\d+)/.exec(el.textContent);
-      if (m) window.__shown.push([Number(m[1]), performance.now()]);
-    }).observe(el, { childList: true, characterData: true, subtree: true });
-  });
+  await recordShownFrames(page);
   await page.getByRole('button', { name: 'Play', exact: true }).click();
   // Software WebGL on a loaded machine may take seconds for a frame: wait for a few.
   await page.waitForFunction(() => window.__shown.length >= 4, null, { timeout: 60000, polling: 100 });
