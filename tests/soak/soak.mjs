@@ -303,7 +303,17 @@ async function run(
     async reload({ fast = false, link = null, url: to = null } = {}) {
       if (!fast) {
         await settle('the edits before a reload');
-        await page.waitForTimeout(400); // the view is saved 250 ms after the camera stops
+        // The camera at rest: OrbitControls' damping decays per frame, so a slow software frame
+        // rate keeps it moving for seconds after a drag (a reload then raced the last save:
+        // seed 2). Then the view is saved 250 ms later.
+        const camera = () => page.evaluate(() => JSON.stringify(window.__velocurve.summary.view.camera));
+        for (let last = await camera(), i = 0; i < 60; i++) {
+          await page.waitForTimeout(500);
+          const now = await camera();
+          if (now === last) break;
+          last = now;
+        }
+        await page.waitForTimeout(400);
       }
       const before = await summary();
       const fields = await fieldValues();
