@@ -9,16 +9,9 @@ export function installDebugView(get) {
   Object.defineProperty(window, '__velocurve', {
     value: Object.freeze({
       get state() {
-        const { session, client, timeline, editor, current, preset, viewState } = get();
+        const { current } = get();
         return {
-          revision: session.revision,
-          busy: client.busy,
-          error: $('error').hidden ? '' : $('error').textContent,
-          scene: session.valid && structuredClone(session.valid),
-          draft: session.draft && structuredClone(session.draft),
-          count: current?.count ?? 0,
-          frame: timeline.frame,
-          playing: timeline.playing,
+          ...this.summary,
           linear: current ? Array.from(current.linear.positions) : [],
           velocity: current ? Array.from(current.velocity.positions) : [],
           exact: current?.exact ? Array.from(current.exact) : null,
@@ -33,16 +26,11 @@ export function installDebugView(get) {
             velocity: current?.velocity.arm ? Array.from(current.velocity.arm) : [],
           },
           hasBvh: Boolean(current?.hasBvh),
-          knots: editor.knotClientPositions(),
           calls: current?.calls ? { ...current.calls } : null,
           stats: current?.stats ? [...current.stats] : null,
-          preset,
-          view: viewState(),
-          wasmMemory: current?.memory ?? 0,
-          workerRestarts: client.restarts,
         };
       },
-      /** The part of `state` that does not grow with the scene (no positions, arm, knots): cheap
+      /** The part of `state` that does not grow with the scene (no positions, arm): cheap
        * to read on every step of the soak, also with 100,000 frames. */
       get summary() {
         const { session, client, timeline, editor, current, preset, viewState } = get();

@@ -29,10 +29,9 @@ import { applyArcTable } from './arcTable.js';
 import { isEmbed } from './embed.js';
 import { wireTeaching } from './teaching.js';
 import { createProgress } from './progress.js';
+import { countUnreached, unreachedMask, records } from './records.js';
 
 const $ = (id) => document.getElementById(id);
-/** Records per sequence that frame the camera (frameCamera). */
-const FRAMING_RECORDS = 4000;
 const body = document.body;
 
 // Display settings (lil-gui); changes touch materials and visibility only.
@@ -358,22 +357,6 @@ async function main() {
     el.hidden = !el.textContent;
   }
 
-  function countUnreached(arm) {
-    if (!arm) return 0;
-    let n = 0;
-    const A = layout.arm;
-    for (let i = A.Reached; i < arm.length; i += A.Stride) if (arm[i] < 0.5) n++;
-    return n;
-  }
-
-  function unreachedMask(arm, count) {
-    if (!arm) return null;
-    const m = new Uint8Array(count);
-    const A = layout.arm;
-    for (let i = 0; i < count; i++) m[i] = arm[i * A.Stride + A.Reached] < 0.5 ? 1 : 0;
-    return m;
-  }
-
   function placeMarkers(b) {
     // Markers 0.4 of the linear step across (gaps stay visible), within sane bounds of the scene.
     const step = Math.abs(b.length) / Math.max(b.count - 1, 1);
@@ -421,20 +404,6 @@ async function main() {
       ]);
     }
     saveViewSoon();
-  }
-
-  /** The first `width` numbers of each `stride`-long record of `a`, for at most FRAMING_RECORDS
-   * records spread evenly (the first and last included): a 100,000-frame scene is framed from
-   * its samples' shape, not from every sample (the page's main thread stays free). */
-  function records(a, stride, width) {
-    const n = Math.floor(a.length / stride);
-    const k = Math.max(1, Math.ceil(n / FRAMING_RECORDS));
-    const picks = [];
-    for (let i = 0; i < n; i += k) picks.push(i);
-    if (n && picks[picks.length - 1] !== n - 1) picks.push(n - 1);
-    const out = new Float64Array(picks.length * width);
-    picks.forEach((r, j) => out.set(a.subarray(r * stride, r * stride + width), j * width));
-    return out;
   }
 
   // ---- lil-gui: display toggles and the mesh resolution -------------------------------------
