@@ -50,8 +50,9 @@ export function createViews(
   ];
 
   // The drawing buffer's size: resized only when it changes (setting a canvas's width, even to
-  // the same value, reallocates its buffer: software WebGL spent seconds per frame in it while a
-  // long scene played and the page's layout kept calling this, bench/heavy.mjs).
+  // the same value, reallocates its buffer and waits for the GPU process). Not a measured
+  // speed-up: the profile that pointed here (bench/heavy.mjs --profile) charged setSize with the
+  // time the main thread waited for software WebGL to finish earlier frames.
   let size = null;
   function layout() {
     const w = canvas.clientWidth;
