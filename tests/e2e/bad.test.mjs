@@ -7,21 +7,13 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { openPage, pageState, choosePreset, useBrowser } from './harness.mjs';
+import { openPage, pageState, choosePreset, useBrowser, importFile } from './harness.mjs';
 
 const BAD = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../fixtures/bad');
 const EXPECT = JSON.parse(fs.readFileSync(path.join(BAD, 'expect.json'), 'utf8'));
 
 let server, browser;
 useBrowser((s) => ({ server, browser } = s));
-
-async function importFile(page, file) {
-  const [chooser] = await Promise.all([
-    page.waitForEvent('filechooser'),
-    page.getByRole('button', { name: 'Import scene', exact: true }).click(),
-  ]);
-  await chooser.setFiles(file);
-}
 
 test('every bad scene shows its message and keeps the last valid scene', async () => {
   const { page, errors } = await openPage(browser, server.url);

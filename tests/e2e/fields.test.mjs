@@ -5,7 +5,11 @@
 // keyboard, and a share link keeps the camera, the frame and the display settings.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { openPage, pageState, choosePreset, useBrowser, editAndWait } from './harness.mjs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { openPage, pageState, choosePreset, useBrowser, editAndWait, importFile } from './harness.mjs';
+
+const BAD = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../fixtures/bad');
 
 let server, browser;
 useBrowser((s) => ({ server, browser } = s));
@@ -86,6 +90,25 @@ test('fps 0, duration −1 and a parameter typed as text are each reported at th
   const alert = await page.getByRole('alert').textContent();
   for (const key of ['fps:', 'duration:', 'params.r:'])
     assert.ok(alert.includes(key), `the alert lists ${key}`);
+  await page.close();
+});
+
+test('a refused import keeps the messages of the fields typed before it, parameters too', async () => {
+  // Found by the soak (seed 6): the form went back to the draft after the refusal, rebuilding the
+  // parameter rows after their messages were shown, so a parameter's message vanished.
+  const { page } = await openPage(browser, server.url);
+  await choosePreset(page, 'sphere-plane');
+  const r = page.getByLabel('r value', { exact: true });
+  await editAndWait(page, () => r.fill('abc'));
+  const before = await fieldState(page, r, 'params.r');
+  assert.match(before.message, /^params\.r: expected a number/);
+  const alertBefore = await page.getByRole('alert').textContent();
+  await editAndWait(page, () => importFile(page, path.join(BAD, 'surfaces-not-object.json')));
+  const alert = await page.getByRole('alert').textContent();
+  assert.match(alert, /surfaces/, 'the file is refused with its message');
+  assert.ok(alert.includes(alertBefore.trim()), `the alert still lists the field's message: ${alert}`);
+  assert.deepEqual(await fieldState(page, r, 'params.r'), before, 'the parameter keeps its message');
+  assert.equal(await r.inputValue(), 'abc', 'and its text');
   await page.close();
 });
 

@@ -131,6 +131,15 @@ export function shotPath(name) {
 }
 
 /** The page's read-only state (window.__velocurve.state): scene, positions, frame, … */
+/** Import `file` (a path, or {name, mimeType, buffer}) through the page's "Import scene" button. */
+export async function importFile(page, file) {
+  const [chooser] = await Promise.all([
+    page.waitForEvent('filechooser'),
+    page.getByRole('button', { name: 'Import scene', exact: true }).click(),
+  ]);
+  await chooser.setFiles(file);
+}
+
 export function pageState(page) {
   return page.evaluate(() => window.__velocurve.state);
 }

@@ -15,6 +15,7 @@ import {
   choosePreset,
   useBrowser,
   editAndWait,
+  importFile,
 } from './harness.mjs';
 
 let server, browser;
@@ -134,11 +135,7 @@ test('an exported scene imports back exactly, and exports the same text again', 
   const file = path.join(fs.mkdtempSync(path.join(os.tmpdir(), 'velocurve-')), 'scene.json');
   fs.writeFileSync(file, exported.text);
   const r = await revision(page);
-  const [chooser] = await Promise.all([
-    page.waitForEvent('filechooser'),
-    page.getByRole('button', { name: 'Import scene', exact: true }).click(),
-  ]);
-  await chooser.setFiles(file);
+  await importFile(page, file);
   await waitForRecompute(page, r);
   const st = await pageState(page);
   assert.deepEqual(st.scene, scene, 'imported exactly');

@@ -22,6 +22,7 @@
 //
 // Options: --seconds N (60)  --seed S (1)  --replay FILE  --out FILE (soak-failure-<seed>.json)
 //          --dist DIR (web/dist)  --no-faults  --no-shrink  --shrink-seconds N (300)
+//          --trace (print the field errors after every action)
 //          --report FILE (the figures as JSON)  --block-ms N (200; lower it to see the check fail)
 import fs from 'node:fs';
 import path from 'node:path';
@@ -31,6 +32,7 @@ import { monitor } from './monitor.mjs';
 import { rng, randomAction, perform, shown, shownStart } from './actions.mjs';
 
 export let BLOCK_MS = 200;
+let TRACE = false;
 export const BUSY_MS = 30_000;
 export const GROWTH = 0.2;
 const MEMORY_EVERY_MS = 10_000;
@@ -61,6 +63,7 @@ function options(argv) {
     else if (a === '--shrink') o.shrinkReplay = true;
     else if (a === '--shrink-seconds') o.shrinkSeconds = Number(val());
     else if (a === '--report') o.report = val();
+    else if (a === '--trace') TRACE = true;
     else if (a === '--block-ms')
       BLOCK_MS = Number(val()); // to show the check failing
     else throw new Error(`soak: unknown option ${a}`);
@@ -445,6 +448,7 @@ async function run(
       drain();
       await blocks(where);
       await checkTyped(ctx, `after ${where}`);
+      if (TRACE) console.log(`  field errors ${JSON.stringify(await fieldErrors())}`);
       await sampleMemory(performed.length <= warmActions);
     }
     await settle('the last action');

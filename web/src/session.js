@@ -29,6 +29,14 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
   let lastRevert = false; // how the draft was last sent (an edit, or a whole scene)
   let drawnState = null; // {draft, fieldErrors, general, locks} of the scene drawn, for revert()
 
+  /** The messages at their fields and in the alert. */
+  function show() {
+    showFieldErrors(fieldErrors, general, alertEl);
+  }
+
+  /** The draft in the form, then the messages: the form may rebuild rows (the parameters) and
+   * their message elements with them (found by the soak, seed 6: a refused import put the form
+   * back after showing the messages, and a parameter's message vanished). */
   function render() {
     try {
       panel.render(draft);
@@ -37,6 +45,7 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
       // A hostile scene may not even fill the form; the core still says what is wrong with it.
       console.warn('velocurve: could not show the scene in the form:', e);
     }
+    show();
   }
 
   function edit(change, { curve = false } = {}) {
@@ -92,8 +101,8 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
       fieldErrors = whole.fieldErrors;
       general = res.error;
       pageMessage = true;
-      showFieldErrors(fieldErrors, general, alertEl);
       if (draft) render();
+      else show();
       onError(res);
     } else if (res.error !== undefined) {
       // Nothing to compute: the last valid scene stays drawn, the draft keeps what was typed.
@@ -102,14 +111,13 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
       if (key && revert) fieldErrors.set(key, res.error);
       general = key && revert ? '' : res.error;
       if (shown) ({ fieldErrors, general } = shown);
-      showFieldErrors(fieldErrors, general, alertEl);
+      show();
       if (valid) saveDraft(user, valid);
       onError(res);
     } else {
       fieldErrors = errors;
       general = '';
       if (shown) ({ fieldErrors, general } = shown);
-      showFieldErrors(fieldErrors, general, alertEl);
       text = sceneText(sent);
       valid = res.bundle.scene;
       // An automatic box or arm stays automatic (the core writes "auto" for the box, the arm it
@@ -175,7 +183,6 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
       general = drawnState.general;
       pageMessage = false;
       Object.assign(locks, drawnState.locks);
-      showFieldErrors(fieldErrors, general, alertEl);
       render();
       saveValid(valid);
       if (fieldErrors.size) saveDraft(draft, valid);
@@ -185,7 +192,7 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
     fail(message) {
       general = message;
       pageMessage = true;
-      showFieldErrors(fieldErrors, general, alertEl);
+      show();
     },
     /** Whether the general error shown is the page's own (see fail). */
     get pageMessage() {
