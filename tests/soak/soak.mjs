@@ -23,6 +23,7 @@
 // Options: --seconds N (60)  --seed S (1)  --replay FILE  --out FILE (soak-failure-<seed>.json)
 //          --dist DIR (web/dist)  --no-faults  --no-shrink  --shrink-seconds N (300)
 //          --trace (print the field errors after every action)
+//          --detail (a long task's failure lists what ran inside it: scripts, GC, layout, paint)
 //          --report FILE (the figures as JSON)  --block-ms N (200; lower it to see the check fail)
 import fs from 'node:fs';
 import path from 'node:path';
@@ -33,6 +34,7 @@ import { rng, randomAction, perform, shown, shownStart } from './actions.mjs';
 
 export let BLOCK_MS = 200;
 let TRACE = false;
+let DETAIL = false; // --detail: what a long task did (devtools.timeline events inside it)
 export const BUSY_MS = 30_000;
 export const GROWTH = 0.2;
 const MEMORY_EVERY_MS = 10_000;
@@ -64,6 +66,7 @@ function options(argv) {
     else if (a === '--shrink-seconds') o.shrinkSeconds = Number(val());
     else if (a === '--report') o.report = val();
     else if (a === '--trace') TRACE = true;
+    else if (a === '--detail') DETAIL = true;
     else if (a === '--block-ms')
       BLOCK_MS = Number(val()); // to show the check failing
     else throw new Error(`soak: unknown option ${a}`);
@@ -116,7 +119,12 @@ async function tracing(browser) {
     cdp.send('Tracing.start', {
       transferMode: 'ReportEvents',
       traceConfig: {
-        includedCategories: ['toplevel', 'blink.user_timing', '__metadata'],
+        includedCategories: [
+          'toplevel',
+          'blink.user_timing',
+          '__metadata',
+          ...(DETAIL ? ['devtools.timeline', 'v8'] : []),
+        ],
         recordMode: 'recordContinuously',
       },
     });
@@ -180,8 +188,26 @@ async function run(
     const tasks = [];
     for (const e of events) {
       if (e.ph !== 'X' || !main.has(`${e.pid}:${e.tid}`) || !/RunTask/.test(e.name)) continue;
-      tasks.push({ cpu: (e.tdur ?? e.dur) / 1000, wall: e.dur / 1000, startup: loading(e.ts) });
+      tasks.push({ cpu: (e.tdur ?? e.dur) / 1000, wall: e.dur / 1000, startup: loading(e.ts), event: e });
     }
+    if (DETAIL)
+      for (const t of tasks) {
+        if (t.cpu <= Math.min(BLOCK_MS, 50)) continue;
+        const e = t.event;
+        const inside = new Map();
+        for (const c of events) {
+          if (c === e || c.ph !== 'X' || c.pid !== e.pid || c.tid !== e.tid) continue;
+          if (c.ts < e.ts || c.ts + c.dur > e.ts + e.dur) continue;
+          const d = c.args?.data ?? {};
+          const name = `${c.name}${d.functionName ? ` ${d.functionName}` : ''}${d.url ? ` ${d.url.split('/').pop()}:${d.lineNumber}` : ''}${d.type ? ` ${d.type}` : ''}`;
+          inside.set(name, (inside.get(name) ?? 0) + (c.tdur ?? c.dur) / 1000);
+        }
+        t.detail = [...inside]
+          .sort((a, b) => b[1] - a[1])
+          .slice(0, 12)
+          .map(([k, ms]) => `${k} ${Math.round(ms)} ms`)
+          .join('; ');
+      }
     return tasks;
   }
   await tracer.take(); // what the previous run left
@@ -255,12 +281,13 @@ async function run(
         continue;
       }
       figures.longestTaskWall = Math.max(figures.longestTaskWall, Math.round(t.wall));
+      if (t.detail) console.log(`  task ${Math.round(t.cpu)} ms CPU during ${where}: ${t.detail}`);
       if (t.cpu > figures.longestOwn.ms)
         figures.longestOwn = { ms: Math.round(t.cpu), wall: Math.round(t.wall), where };
       if (t.cpu > BLOCK_MS)
         fail(
           'block',
-          `a main-thread task used ${Math.round(t.cpu)} ms of CPU (${Math.round(t.wall)} ms wall) during ${where}`,
+          `a main-thread task used ${Math.round(t.cpu)} ms of CPU (${Math.round(t.wall)} ms wall) during ${where}${t.detail ? ` (inside: ${t.detail})` : ''}`,
         );
     }
     const b = await page.evaluate(() => window.__soak?.take() ?? null);

@@ -62,7 +62,7 @@ async function main() {
       progress(b);
       // The drawing of an answer runs after this callback: report idle once it is done.
       if (b) body.dataset.busy = 'true';
-      else setTimeout(() => (body.dataset.busy = String(client.busy)), 0);
+      else setTimeout(showIdle, 0);
     },
     // The worker died (a trap, an error, the browser stopped it) and a new one was started
     // (client.js): say so; when nothing was pending, compute the scene again on the new worker.
@@ -155,7 +155,11 @@ async function main() {
     },
   });
 
+  let drawToken = 0; // the bundle being drawn (see draw)
+  let drawing = false;
   function onFrame(n) {
+    // Half-way through drawing a bundle the frame waits: the last stage shows it (see draw).
+    if (drawing) return;
     views.invalidate();
     objects.setCurrent(n);
     arms[0].show(n);
@@ -241,10 +245,102 @@ async function main() {
   }
 
   // ---- drawing a bundle ------------------------------------------------------------------
+  // A bundle is drawn in stages; when a stage has taken more than SLICE_MS the next one waits for
+  // the next task, so that a heavy scene (100,001 frames per sequence) does not hold the main
+  // thread for one long task (issue 15: no long task over 50 ms; the soak's 200 ms). A newer
+  // bundle drawn meanwhile supersedes the rest. While a bundle is being drawn the page stays
+  // busy (body[data-busy]) and playback holds its frame (the arms and the timeline would not
+  // agree on the frame count half-way).
   let lastBounds = '';
-  function draw(b, reframe) {
-    views.invalidate();
+  const SLICE_MS = 20;
+  function showIdle() {
+    if (!drawing) body.dataset.busy = String(client.busy);
+  }
+  const nextTask = () =>
+    globalThis.scheduler?.yield ? globalThis.scheduler.yield() : new Promise((r) => setTimeout(r, 0));
+  async function draw(b, reframe) {
+    const token = ++drawToken;
+    drawing = true;
+    body.dataset.busy = 'true';
+    let t = performance.now();
+    try {
+      for (const stage of drawStages(b, reframe)) {
+        stage();
+        if (performance.now() - t > SLICE_MS) {
+          await nextTask();
+          if (token !== drawToken) return;
+          t = performance.now();
+        }
+      }
+    } finally {
+      if (token === drawToken) {
+        drawing = false;
+        showIdle();
+      }
+    }
+  }
+
+  /** The stages of drawing bundle `b` (see draw). */
+  function drawStages(b, reframe) {
     const s = b.scene;
+    let start;
+    return [
+      () => drawGeometry(b),
+      () => placeMarkers(b),
+      () => {
+        // The start marker: where the motion starts, the typed point projected onto the curve.
+        start = b.velocity.positions.subarray(0, 3);
+        objects.setPoints(b.singular, start, b.radius * 0.025);
+        for (const [i, name] of [
+          [0, 'linear'],
+          [1, 'velocity'],
+        ]) {
+          arms[i].setPoses(b[name].arm, b[name].positions, b.radius);
+        }
+        overlay.setFrames(b.linear.frames, b.velocity.frames, b.radius);
+      },
+      () => plots.setData(b),
+      () => {
+        limits.setData(b, b.scene);
+        editor.setProfile(s.speed, s.duration);
+        editor.setCurve(b.speed, s.duration);
+        panel.showErrors(b.methodLabel ?? b.method, b.errors);
+        panel.showSolved({
+          bounds: b.bounds,
+          boundsAuto: b.boundsAuto,
+          boundsClipped: b.boundsClipped,
+          arm: b.arm,
+          start,
+          locks: session.locks,
+          draft: session.draft,
+        });
+        showStatus(b);
+        showBoxWarning(b);
+        display.resolution = s.resolution;
+        gui.controllersRecursive().forEach((c) => c.updateDisplay());
+      },
+      () => {
+        const boundsKey = String(Array.from(b.bounds));
+        if (reframe || boundsKey !== lastBounds) frameCamera(b);
+        lastBounds = boundsKey;
+      },
+      () => {
+        timeline.setTiming(b.count, s.fps, s.duration);
+        timeline.showTiming(session.draft.fps, session.draft.duration);
+        onFrame(timeline.frame);
+        // The share link and the saved view follow every drawn scene at once (a reload right
+        // after an edit keeps it).
+        const v = viewState();
+        writeHash(session.valid, v);
+        saveView(v);
+        events.dispatchEvent(new Event('drawn'));
+      },
+    ];
+  }
+
+  /** The first stage: surfaces and curves (when the bundle has them), the method's part. */
+  function drawGeometry(b) {
+    views.invalidate();
     b.components = current?.components ?? [];
     b.closed = current?.closed ?? [];
     current = b;
@@ -263,49 +359,7 @@ async function main() {
     Object.assign(b, b.core, { arc: null, methodLabel: null });
     if (pageMethod && b.method === 'exact') applyArcTable(b);
     const [x0, y0, z0, x1, y1, z1] = b.bounds;
-    const R = 0.5 * Math.hypot(x1 - x0, y1 - y0, z1 - z0);
-    b.radius = R;
-    placeMarkers(b);
-    // The start marker: where the motion starts, the typed point projected onto the curve.
-    const start = b.velocity.positions.subarray(0, 3);
-    objects.setPoints(b.singular, start, R * 0.025);
-    for (const [i, name] of [
-      [0, 'linear'],
-      [1, 'velocity'],
-    ]) {
-      arms[i].setPoses(b[name].arm, b[name].positions, R);
-    }
-    overlay.setFrames(b.linear.frames, b.velocity.frames, R);
-    plots.setData(b);
-    limits.setData(b, b.scene);
-    editor.setProfile(s.speed, s.duration);
-    editor.setCurve(b.speed, s.duration);
-    panel.showErrors(b.methodLabel ?? b.method, b.errors);
-    panel.showSolved({
-      bounds: b.bounds,
-      boundsAuto: b.boundsAuto,
-      boundsClipped: b.boundsClipped,
-      arm: b.arm,
-      start,
-      locks: session.locks,
-      draft: session.draft,
-    });
-    showStatus(b);
-    showBoxWarning(b);
-    display.resolution = s.resolution;
-    gui.controllersRecursive().forEach((c) => c.updateDisplay());
-    const boundsKey = String(Array.from(b.bounds));
-    if (reframe || boundsKey !== lastBounds) frameCamera(b);
-    lastBounds = boundsKey;
-    timeline.setTiming(b.count, s.fps, s.duration);
-    timeline.showTiming(session.draft.fps, session.draft.duration);
-    onFrame(timeline.frame);
-    // The share link and the saved view follow every drawn scene at once (a reload right after
-    // an edit keeps it).
-    const v = viewState();
-    writeHash(session.valid, v);
-    saveView(v);
-    events.dispatchEvent(new Event('drawn'));
+    b.radius = 0.5 * Math.hypot(x1 - x0, y1 - y0, z1 - z0);
   }
 
   function showStatus(b) {
@@ -575,7 +629,7 @@ async function main() {
     const measured = Boolean(window.__vcProbe);
     views.renderer.setAnimationLoop((now) => {
       const t0 = performance.now();
-      timeline.tick(now);
+      if (!drawing) timeline.tick(now);
       views.update();
       if (measured) performance.measure('velocurve:frame', { start: t0, end: performance.now() });
       if (first) {

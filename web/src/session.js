@@ -137,7 +137,7 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
       render();
       saveValid(valid);
       if (errors.size) saveDraft(draft, valid);
-      onDrawn(res.bundle, { reframe });
+      await onDrawn(res.bundle, { reframe });
     }
     document.body.dataset.revision = String(revision);
     return res;
