@@ -139,3 +139,20 @@ test('Method selects the sampler and the readout shows its errors against exact'
   assert.equal(exact.scene.method, 'exact');
   assert.match(await page.locator('#errors-readout').textContent(), /^exact: max residual/);
 });
+
+test('after an edit while paused, the frame shown is the new scene’s (math panel, arms)', async () => {
+  // Found on 2026-12-17: with the bundle drawn in stages, the last stage's onFrame ran while the
+  // page still counted as drawing and did nothing, so the math panel and the arms kept the old
+  // scene's values at that frame until the frame changed.
+  const slider = page.locator('[data-tl=slider]');
+  await slider.fill('20');
+  const math = () => page.locator('#math table').textContent();
+  const before = await math();
+  await editAndWait(page, () => page.getByLabel('r value', { exact: true }).fill('1.3'));
+  const afterEdit = await math();
+  assert.notEqual(afterEdit, before, 'the math panel changed with r');
+  await page.locator('[data-tl=forward]').click();
+  await page.locator('[data-tl=back]').click();
+  assert.equal((await pageState(page)).frame, 20);
+  assert.equal(await math(), afterEdit, 'the same frame reached again shows the same values');
+});

@@ -8,7 +8,10 @@ import { before, after } from 'node:test';
 import { chromium } from 'playwright-core';
 
 export const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
-export const DIST = path.join(ROOT, 'web/dist');
+// VELOCURVE_DIST: another build (to see a test fail on the build before a fix).
+export const DIST = process.env.VELOCURVE_DIST
+  ? path.resolve(process.env.VELOCURVE_DIST)
+  : path.join(ROOT, 'web/dist');
 export const THREE_DIR = path.join(ROOT, 'node_modules/three');
 export const E2E_DIR = path.join(ROOT, 'tests/e2e');
 export const SHOTS = path.join(ROOT, 'tests/screenshots');
