@@ -112,6 +112,24 @@ test('a refused import keeps the messages of the fields typed before it, paramet
   await page.close();
 });
 
+test('a preset replaces every field, also the one that still has the focus', async () => {
+  // Found by the soak (seed 7): a preset chosen while the duration field kept the focus left the
+  // typed duration in it, so the field disagreed with the scene until a reload.
+  const { page } = await openPage(browser, server.url);
+  await choosePreset(page, 'sphere-plane');
+  const dur = page.getByLabel(/^Duration/);
+  await editAndWait(page, async () => {
+    await dur.fill('0.5');
+    await dur.press('Enter');
+  });
+  assert.equal(await dur.evaluate((el) => el === document.activeElement), true, 'the field keeps the focus');
+  await choosePreset(page, 'crossing-cylinders');
+  const st = await pageState(page);
+  assert.notEqual(st.scene.duration, 0.5);
+  assert.equal(await dur.inputValue(), String(st.scene.duration), 'the field shows the preset’s duration');
+  await page.close();
+});
+
 test('Space and Enter press the focused control; Space plays only from the views or the page', async () => {
   const { page } = await openPage(browser, server.url);
   await choosePreset(page, 'sphere-plane');

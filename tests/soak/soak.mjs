@@ -475,7 +475,10 @@ async function run(
       drain();
       await blocks(where);
       await checkTyped(ctx, `after ${where}`);
-      if (TRACE) console.log(`  field errors ${JSON.stringify(await fieldErrors())}`);
+      if (TRACE)
+        console.log(
+          `  field errors ${JSON.stringify(await fieldErrors())}; fields ${JSON.stringify(await fieldValues())}; active ${await page.evaluate(() => document.activeElement?.id || document.activeElement?.tagName)}`,
+        );
       await sampleMemory(performed.length <= warmActions);
     }
     await settle('the last action');

@@ -91,11 +91,13 @@ export function createLimits(root, { onEdit, fit }) {
     );
   }
 
-  /** Show the draft's limits in the inputs (not the one being typed in). */
-  function render(d) {
+  /** Show the draft's limits in the inputs (not the one being typed in, unless `whole`: see
+   * panel.render). */
+  function render(d, { whole = false } = {}) {
     const l = d.limits && typeof d.limits === 'object' ? d.limits : {};
+    const active = whole ? null : document.activeElement;
     for (const i of inputs) {
-      if (document.activeElement === i) continue;
+      if (active === i) continue;
       const v = l[i.dataset.limit];
       i.value = v === undefined ? '' : Array.isArray(v) ? v.join(', ') : String(v);
     }

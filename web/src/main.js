@@ -130,9 +130,9 @@ async function main() {
   });
   // The form the session fills: the panel and the limits.
   const form = {
-    render(d) {
-      panel.render(d);
-      limits.render(d);
+    render(d, opts) {
+      panel.render(d, opts);
+      limits.render(d, opts);
     },
     setPreset: (...a) => panel.setPreset(...a),
   };
@@ -146,7 +146,7 @@ async function main() {
     onError: () => {},
     // A draft the core refused as a whole (nothing drawn) still shows its fps and duration as
     // typed: found by the soak (a reload brought back 24 and 2 next to "fps: … got 2000").
-    onRender: (d) => timeline?.showTiming(d.fps, d.duration),
+    onRender: (d, o) => timeline?.showTiming(d.fps, d.duration, o),
   });
   const editor = createSpeedEditor($('speed'), {
     onChange: (speed) => {

@@ -188,9 +188,10 @@ export function createPanel(root, { onEdit, onPreset, onLock, onFit, onPageMetho
     });
   }
 
-  /** Show a draft scene in the fields (not while the user is in a field it would change). */
-  function render(d) {
-    const active = document.activeElement;
+  /** Show a draft scene in the fields (not while the user is in a field it would change,
+   * unless the scene is a `whole` new one: a preset, a file, a link, the form put back). */
+  function render(d, { whole = false } = {}) {
+    const active = whole ? null : document.activeElement;
     if (active !== gIn) gIn.value = d.surfaces?.g ?? '';
     if (active !== qIn) qIn.value = d.surfaces?.q ?? '';
     reverse.checked = Boolean(d.reverse);
@@ -225,13 +226,13 @@ export function createPanel(root, { onEdit, onPreset, onLock, onFit, onPageMetho
       });
     }
     armAuto.checked = d.arm === undefined || d.arm === 'auto';
-    if (d.arm && typeof d.arm === 'object') fillArm(d.arm);
+    if (d.arm && typeof d.arm === 'object') fillArm(d.arm, active);
   }
 
-  function fillArm(arm) {
+  function fillArm(arm, active = document.activeElement) {
     for (const i of armIns) {
       const [k, j] = i.dataset.arm.split('.');
-      if (document.activeElement !== i) i.value = show(arm[k]?.[Number(j)]);
+      if (active !== i) i.value = show(arm[k]?.[Number(j)]);
     }
   }
 

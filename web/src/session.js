@@ -37,10 +37,10 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
   /** The draft in the form, then the messages: the form may rebuild rows (the parameters) and
    * their message elements with them (found by the soak, seed 6: a refused import put the form
    * back after showing the messages, and a parameter's message vanished). */
-  function render() {
+  function render(opts) {
     try {
-      panel.render(draft);
-      onRender(draft); // the fields outside the panel (fps, duration)
+      panel.render(draft, opts);
+      onRender(draft, opts); // the fields outside the panel (fps, duration)
     } catch (e) {
       // A hostile scene may not even fill the form; the core still says what is wrong with it.
       console.warn('velocurve: could not show the scene in the form:', e);
@@ -101,7 +101,7 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
       fieldErrors = whole.fieldErrors;
       general = res.error;
       pageMessage = true;
-      if (draft) render();
+      if (draft) render({ whole: true });
       else show();
       onError(res);
     } else if (res.error !== undefined) {
@@ -150,7 +150,9 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
     const whole = revert ? null : { draft, locks: { ...locks }, fieldErrors };
     draft = scene;
     if (!keepLocks) locks.bounds = locks.arm = false;
-    render();
+    // Every field shows the new scene, also the one the user was in (found by the soak, seed 7:
+    // a preset chosen while the duration field still had the focus kept the typed duration).
+    render({ whole: true });
     return submit({ reframe, revert, whole });
   }
 

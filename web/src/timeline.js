@@ -123,9 +123,12 @@ export function createTimeline(root, { onFrame, onTiming }) {
     if (playing) clock = frame / fps;
   });
   /** Show the draft's fps and duration as typed (valid or not), unless being typed in. */
-  function showTiming(f, duration) {
-    if (document.activeElement !== fpsIn) fpsIn.value = String(f ?? '');
-    if (document.activeElement !== durIn) durIn.value = String(duration ?? '');
+  /** Show fps and duration (not in the field the user is typing in, unless `whole`: see
+   * panel.render). */
+  function showTiming(f, duration, { whole = false } = {}) {
+    const active = whole ? null : document.activeElement;
+    if (active !== fpsIn) fpsIn.value = String(f ?? '');
+    if (active !== durIn) durIn.value = String(duration ?? '');
   }
   const timing = (input, key) => input.addEventListener('change', () => onTiming(key, input.value));
   timing(fpsIn, 'fps');
