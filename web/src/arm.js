@@ -5,6 +5,7 @@
 // existing objects.
 import * as THREE from 'three';
 import { layout } from './layout.js';
+import { movingLayer } from './views.js';
 
 /** The joints in layout.arm, shoulder to hand tip. */
 const JOINT_FIELDS = ['Shoulder', 'Elbow', 'Wrist', 'Tip'];
@@ -34,7 +35,7 @@ export function createArm(scene, layer, jointColor) {
   const miss = new THREE.Line(missGeo, new THREE.LineBasicMaterial({ color: MISS }));
   miss.frustumCulled = false;
   for (const o of [...segments, ...joints, base, miss]) {
-    o.layers.set(layer);
+    o.layers.set(movingLayer(layer)); // moved every frame (compositor.js)
     group.add(o);
   }
 

@@ -145,7 +145,7 @@ async function main() {
   });
 
   function onFrame(n) {
-    views.invalidate();
+    views.invalidateFrame();
     objects.setCurrent(n);
     arms[0].show(n);
     arms[1].show(n);
@@ -560,8 +560,14 @@ async function main() {
       writeHash(session.valid, v);
       saveView(v);
     }
-    // Performance marks read by the benchmark (bench/page.mjs): the first rendered frame, and the
-    // main-thread time of every animation frame.
+    // Performance marks read by the benchmark (bench/run.mjs, bench/fluid.mjs): the first rendered
+    // frame, and the main-thread time of every animation frame; the frames each render path drew.
+    // The render paths' counters and a way to draw by one path (bench/fluid.mjs, bench/screens.mjs).
+    window.__velocurveRender = {
+      stats: views.stats,
+      drawAs: views.drawAs,
+      setFrame: (n) => timeline.setFrame(n),
+    };
     let first = true;
     views.renderer.setAnimationLoop((now) => {
       const t0 = performance.now();

@@ -2,9 +2,12 @@
 // sequence (linear markers only in the left view, velocity markers only in the right one), the
 // start point and the singular points, and — when the method is a Taylor one — the exact samples
 // as ghosts in the velocity view. Buffers grow when a scene needs more room and are
-// otherwise updated in place; a frame change touches two marker instances and nothing else.
+// otherwise updated in place. The current sample of each sequence is a marker of its own, larger
+// (it hides the sample's own marker), on the view's moving layer: a frame change moves two
+// meshes and nothing else, so the rest stays in the static layer (compositor.js); the surfaces
+// and the ghosts are on the transparent layers.
 import * as THREE from 'three';
-import { LAYER_LINEAR, LAYER_VELOCITY } from './views.js';
+import { LAYER_LINEAR, LAYER_VELOCITY, GLASS_COMMON, glassLayer, movingLayer } from './views.js';
 import { layout } from './layout.js';
 
 export const COLORS = {
@@ -107,6 +110,7 @@ export function createObjects(scene) {
     const m = new THREE.Mesh(new THREE.BufferGeometry(), surfaceMaterial(c));
     m.renderOrder = 2;
     m.frustumCulled = false;
+    m.layers.set(GLASS_COMMON);
     scene.add(m);
     return m;
   });
@@ -131,6 +135,7 @@ export function createObjects(scene) {
   const markerMat = new THREE.MeshLambertMaterial();
   const markers = {};
   const seq = {};
+  const currents = {};
   for (const [name, layer] of [
     ['linear', LAYER_LINEAR],
     ['velocity', LAYER_VELOCITY],
@@ -138,6 +143,12 @@ export function createObjects(scene) {
     markers[name] = markerMesh(markerGeo, markerMat, 256, layer);
     scene.add(markers[name]);
     seq[name] = { xyz: new Float64Array(0), unreached: null, current: -1, k: 1, shown: 0 };
+    const cur = new THREE.Mesh(markerGeo, new THREE.MeshLambertMaterial());
+    cur.layers.set(movingLayer(layer));
+    cur.visible = false;
+    cur.frustumCulled = false;
+    scene.add(cur);
+    currents[name] = cur;
   }
   let radius = 0.01;
 
@@ -148,7 +159,7 @@ export function createObjects(scene) {
     opacity: 0.35,
     depthWrite: false,
   });
-  let ghosts = markerMesh(new THREE.SphereGeometry(1, 10, 6), ghostMat, 256, LAYER_VELOCITY);
+  let ghosts = markerMesh(new THREE.SphereGeometry(1, 10, 6), ghostMat, 256, glassLayer(LAYER_VELOCITY));
   ghosts.count = 0;
   scene.add(ghosts);
 
@@ -216,19 +227,28 @@ export function createObjects(scene) {
   const m4 = new THREE.Matrix4();
   const color = new THREE.Color();
 
-  /** Draw sample `i` of sequence `name` in instance `slot`: sample i·k is instance i, and with
-   * k > 1 (a long sequence) the current sample gets an instance of its own after the others. */
-  function placeMarker(name, i, highlighted, slot = i / seq[name].k) {
+  /** Draw sample `i` of sequence `name` in instance `slot` (sample i·k is instance i). */
+  function placeMarker(name, i, slot = i / seq[name].k) {
     const s = seq[name];
-    const r = highlighted ? radius * 1.7 : radius;
     const p = s.xyz;
-    m4.makeScale(r, r, r).setPosition(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+    m4.makeScale(radius, radius, radius).setPosition(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
     const mesh = markers[name];
     mesh.setMatrixAt(slot, m4);
-    let hex = COLORS[name];
-    if (s.unreached && s.unreached[i]) hex = COLORS.unreached;
-    if (highlighted) hex = s.unreached && s.unreached[i] ? COLORS.unreached : COLORS.current;
+    const hex = s.unreached && s.unreached[i] ? COLORS.unreached : COLORS[name];
     mesh.setColorAt(slot, color.setHex(hex));
+  }
+
+  /** The current sample's own marker (1.7 × larger: it hides the sample's marker). */
+  function placeCurrent(name) {
+    const s = seq[name];
+    const cur = currents[name];
+    const i = s.current;
+    cur.visible = markers[name].visible && i >= 0;
+    if (i < 0) return;
+    const p = s.xyz;
+    cur.position.set(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+    cur.scale.setScalar(radius * 1.7);
+    cur.material.color.setHex(s.unreached && s.unreached[i] ? COLORS.unreached : COLORS.current);
   }
 
   /** Place one marker per sample of sequence `name` (xyz Float64Array). `unreached`
@@ -238,7 +258,7 @@ export function createObjects(scene) {
     const all = xyz.length / 3;
     const k = Math.max(1, Math.ceil(all / MAX_MARKERS));
     const shown = Math.ceil(all / k);
-    const n = k > 1 ? shown + 1 : shown; // the current sample's own instance
+    const n = shown;
     let mesh = markers[name];
     if (mesh.instanceMatrix.count < n) {
       const bigger = markerMesh(markerGeo, markerMat, Math.max(n, 2 * mesh.instanceMatrix.count), 0);
@@ -255,31 +275,20 @@ export function createObjects(scene) {
     s.k = k;
     s.shown = shown;
     if (s.current >= all) s.current = -1;
-    for (let i = 0; i < shown; i++) placeMarker(name, i * k, k === 1 && i === s.current);
-    mesh.count = k > 1 && s.current >= 0 ? n : shown;
-    if (k > 1 && s.current >= 0) placeMarker(name, s.current, true, shown);
+    for (let i = 0; i < shown; i++) placeMarker(name, i * k);
+    mesh.count = shown;
     mesh.instanceMatrix.needsUpdate = true;
     mesh.instanceColor.needsUpdate = true;
+    placeCurrent(name);
   }
 
-  /** Highlight frame `n` in both sequences (restores the previous one). No allocation. */
+  /** Highlight frame `n` in both sequences: moves the current markers. No allocation. */
   function setCurrent(n) {
     for (const name of ['linear', 'velocity']) {
       const s = seq[name];
       const count = s.xyz.length / 3;
-      if (s.current === n) continue;
-      if (s.k === 1) {
-        if (s.current >= 0 && s.current < count) placeMarker(name, s.current, false);
-        s.current = n < count ? n : -1;
-        if (s.current >= 0) placeMarker(name, s.current, true);
-      } else {
-        // A long sequence: the current sample has the instance after the thinned-out ones.
-        s.current = n >= 0 && n < count ? n : -1;
-        if (s.current >= 0) placeMarker(name, s.current, true, s.shown);
-        markers[name].count = s.current >= 0 ? s.shown + 1 : s.shown;
-      }
-      markers[name].instanceMatrix.needsUpdate = true;
-      markers[name].instanceColor.needsUpdate = true;
+      s.current = n >= 0 && n < count ? n : -1;
+      placeCurrent(name);
     }
   }
 
@@ -316,6 +325,8 @@ export function createObjects(scene) {
     },
     set markers(v) {
       markers.linear.visible = markers.velocity.visible = v;
+      placeCurrent('linear');
+      placeCurrent('velocity');
     },
   };
 
@@ -330,9 +341,10 @@ export function createObjects(scene) {
     ghostMat.color.setHex(p.ghost);
     for (const name of ['linear', 'velocity']) {
       const s = seq[name];
-      for (let i = 0; i < s.xyz.length / 3; i++) placeMarker(name, i, i === s.current);
+      for (let i = 0; i < s.shown; i++) placeMarker(name, i * s.k);
       markers[name].instanceMatrix.needsUpdate = true;
       if (markers[name].instanceColor) markers[name].instanceColor.needsUpdate = true;
+      placeCurrent(name);
     }
   }
 

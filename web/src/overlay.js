@@ -3,7 +3,7 @@
 // three terms of eq. (10), p_{n+1} = p_n + vT·k + ½(vT)²·c + ½v̇T²·k, read from the core's
 // frame records (layout.frame: FrameField of rust/wasm, precomputed for every frame).
 import * as THREE from 'three';
-import { LAYERS } from './views.js';
+import { LAYERS, overlayLayer } from './views.js';
 import { layout } from './layout.js';
 
 export const ARROW_COLORS = { gradG: 0x8c9eff, gradQ: 0x64ffda, k: 0xffffff, c: 0xff5252 };
@@ -37,7 +37,7 @@ export function createOverlay(scene, panel) {
     KINDS.map(([kind]) => {
       const a = new THREE.ArrowHelper(_v.set(1, 0, 0), _o, 1, ARROW_COLORS[kind]);
       a.traverse((o) => {
-        o.layers.set(layer);
+        o.layers.set(overlayLayer(layer)); // drawn last, over everything (compositor.js)
         if (o.material) {
           o.material.depthTest = false;
           o.material.transparent = true;

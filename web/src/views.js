@@ -1,9 +1,16 @@
 // Two side-by-side views of one 3D scene, sharing one orbit camera. On narrow screens the views
 // stack (embed mode: when the frame is taller than wide). Each view renders the common objects
-// (layer 0) plus its own sequence's layer. Frames are drawn on demand (invalidate(), or a camera
-// move), not continuously. snapshot() renders both views side by side at any scale (figures).
+// (layer 0) plus its own sequence's layer, and the layers of compositor.js (transparent, moving,
+// arrows). Frames are drawn on demand (invalidate(), invalidateFrame(), or a camera move), not
+// continuously, by one of compositor.js's paths: at rest the full-quality frame; while the camera
+// moves or changes come in quick succession (a slider drag) a fast frame at an adaptive
+// resolution, back to full quality REST_MS after the last change; during playback (only the frame
+// changed) the moving objects over the cached static layer, built in idle frames. snapshot()
+// renders both views side by side at any scale (figures).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { createCompositor, masks } from './compositor.js';
+export { glassLayer, movingLayer, overlayLayer, GLASS_COMMON } from './compositor.js';
 
 export const LAYER_LINEAR = 1;
 export const LAYER_VELOCITY = 2;
@@ -11,6 +18,11 @@ export const LAYERS = [LAYER_LINEAR, LAYER_VELOCITY];
 const NARROW = 720; // px: below this width the views stack vertically
 const CLEAR = 0x15171c;
 const VIEW_DIR = new THREE.Vector3(0.75, -1.0, 0.62).normalize();
+/** ms without a change after which the views are drawn again at full quality. */
+const REST_MS = 250;
+/** Fast frames: the resolution scale follows the time between them, within these bounds. */
+const SCALE_MIN = 0.35;
+const FAST_TARGET_MS = 50;
 
 /** `stacked(w, h)` says when the views stack (default: narrower than NARROW). `onRest()` is called
  * when the camera comes to rest after it moved (a drag and its damping, keys) or was framed again
@@ -20,14 +32,23 @@ export function createViews(
   labels,
   { stacked: stackedWhen = (w) => w < NARROW, onRest = () => {} } = {},
 ) {
-  const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+  // Not antialiased: compositor.js multisamples its own targets (the canvas's multisampling made
+  // every frame of software WebGL pay for it, also those that only copy a cached layer).
+  const renderer = new THREE.WebGLRenderer({ canvas, antialias: false, preserveDrawingBuffer: true });
   let clear = CLEAR;
   renderer.setClearColor(clear, 1);
   renderer.setScissorTest(true);
   const scene = new THREE.Scene();
-  scene.add(new THREE.AmbientLight(0xffffff, 0.7));
+  const ambient = new THREE.AmbientLight(0xffffff, 0.7);
+  scene.add(ambient);
   const sun = new THREE.DirectionalLight(0xffffff, 1.6);
+  // Lights light every layer (three.js gathers only the lights the camera's layers see).
+  ambient.layers.enableAll();
+  sun.layers.enableAll();
   const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 1000);
+  const MASKS = LAYERS.map(masks);
+  const comp = createCompositor(renderer, scene, camera);
+  comp.clearColor = clear;
   camera.up.set(0, 0, 1); // scenes are z-up
   camera.position.set(3.2, -4.2, 2.6);
   const controls = new OrbitControls(camera, canvas);
@@ -40,9 +61,24 @@ export function createViews(
   sun.position.set(2, 3, 4);
   scene.add(camera);
 
-  // Render on demand: when something changed (invalidate) or the camera moved (including the
-  // damping after a drag). An idle page draws nothing.
-  let dirty = true;
+  // Render on demand: when something changed (invalidate), the frame changed (invalidateFrame)
+  // or the camera moved (including the damping after a drag). An idle page draws nothing once
+  // the full-quality frame and the static cache are done.
+  let version = 0; // the static state: every change but a frame change bumps it
+  let lastChange = -Infinity; // time of the last static change
+  let prevChange = -Infinity; // and of the one before
+  let lastFrameChange = -Infinity;
+  let frameDirty = false;
+  let shown = { version: -1, mode: 'none' }; // what the canvas shows
+  let scale = 0.6; // fast frames' resolution scale (adaptive)
+  let lastFast = -Infinity;
+  /** Frames drawn by each path, and the current fast scale (read by bench/fluid.mjs). */
+  const stats = { full: 0, fast: 0, composite: 0, cacheSteps: 0, cacheReady: false, scale, pixelRatio: 1 };
+  function changed() {
+    version++;
+    prevChange = lastChange;
+    lastChange = performance.now();
+  }
 
   const rects = [
     { x: 0, y: 0, w: 1, h: 1 },
@@ -52,8 +88,10 @@ export function createViews(
   function layout() {
     const w = canvas.clientWidth;
     const h = canvas.clientHeight;
-    renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    const pr = Math.min(window.devicePixelRatio || 1, 2);
+    renderer.setPixelRatio(pr);
     renderer.setSize(w, h, false);
+    stats.pixelRatio = pr;
     const stacked = stackedWhen(w, h);
     if (stacked) {
       rects[0] = { x: 0, y: 0, w, h: Math.floor(h / 2) };
@@ -68,11 +106,12 @@ export function createViews(
       el.style.left = `${rects[i].x + 8}px`;
       el.style.top = `${rects[i].y + 8}px`;
     });
+    comp.resize(rects.map((r) => [Math.round(r.w * pr), Math.round(r.h * pr)]));
     if (refit) {
       refit();
       onRest();
     }
-    dirty = true;
+    changed();
   }
 
   // The last automatic framing, redone on resize until the user moves the camera.
@@ -129,7 +168,7 @@ export function createViews(
     camera.far = dist + radius * 100;
     camera.updateProjectionMatrix();
     controls.update();
-    dirty = true;
+    changed();
     return true;
   }
 
@@ -161,7 +200,13 @@ export function createViews(
     return -1;
   }
 
-  const invalidate = () => (dirty = true);
+  /** Something static changed (a scene, a display setting, the theme): draw everything again. */
+  const invalidate = () => changed();
+  /** Only the frame changed (playback, scrubbing): the moving objects moved. */
+  function invalidateFrame() {
+    frameDirty = true;
+    lastFrameChange = performance.now();
+  }
 
   // Keyboard: with the views focused, arrow keys orbit (Shift: faster), + and − zoom.
   const _off = new THREE.Vector3();
@@ -188,7 +233,7 @@ export function createViews(
     camera.position.copy(controls.target).add(_off);
     camera.lookAt(controls.target);
     refit = null;
-    dirty = true;
+    changed();
   });
 
   /** The camera, for share links and reloads: {p: position, t: orbit target}. */
@@ -204,37 +249,77 @@ export function createViews(
     camera.lookAt(controls.target);
     controls.update();
     refit = null;
-    dirty = true;
+    changed();
     return true;
   }
 
-  /** One animation-loop step: draw both views if needed. */
+  /** One animation-loop step: draw both views if needed, by the cheapest path that shows the
+   * current state; else restore full quality at rest; else build the static cache. */
   let moving = false;
   function update() {
     const moved = controls.update();
-    if (moved) moving = true;
-    else if (moving) {
+    if (moved) {
+      moving = true;
+      changed();
+    } else if (moving) {
       // The camera came to rest (the damping after a drag ends later than the drag).
       moving = false;
       onRest();
     }
-    if (!moved && !dirty) return;
-    dirty = false;
-    render();
+    const t = performance.now();
+    const settled = t - lastChange >= REST_MS;
+    if (shown.version !== version) {
+      // A burst: the camera moves, or this change came soon after the previous one.
+      const burst = moving || lastChange - prevChange < REST_MS;
+      draw(burst ? 'fast' : 'full');
+    } else if (frameDirty) {
+      if (comp.ready(version)) draw('composite');
+      else {
+        draw('fast');
+        if (settled) step();
+      }
+    } else if (shown.mode !== 'full' && settled && t - lastFrameChange >= REST_MS) {
+      draw('full');
+    } else if (shown.mode === 'full' && settled && !comp.ready(version)) {
+      step();
+    }
+    frameDirty = false;
+    stats.cacheReady = comp.ready(version);
   }
 
-  function render() {
+  function step() {
+    comp.buildStep(version, MASKS);
+    stats.cacheSteps++;
+  }
+
+  function draw(mode) {
     const h = canvas.clientHeight;
+    if (mode === 'fast') {
+      // Adapt the resolution to the time between fast frames (what the renderer keeps up with).
+      const t = performance.now();
+      const dt = t - lastFast;
+      lastFast = t;
+      if (dt < 1000) {
+        if (dt > FAST_TARGET_MS * 1.2) scale = Math.max(SCALE_MIN, scale * 0.85);
+        else if (dt < FAST_TARGET_MS * 0.6) scale = Math.min(1, scale * 1.1);
+      }
+      stats.scale = scale;
+    }
     LAYERS.forEach((layer, i) => {
       const r = rects[i];
       // WebGL's viewport origin is bottom-left.
-      const y = h - r.y - r.h;
-      renderer.setViewport(r.x, y, r.w, r.h);
-      renderer.setScissor(r.x, y, r.w, r.h);
-      camera.layers.set(0);
-      camera.layers.enable(layer);
-      renderer.render(scene, camera);
+      const g = { x: r.x, y: h - r.y - r.h, w: r.w, h: r.h };
+      if (mode === 'full') comp.full(i, MASKS[i], g);
+      else if (mode === 'fast') comp.fast(i, MASKS[i], g, scale);
+      else comp.composite(i, MASKS[i], g);
     });
+    stats[mode]++;
+    shown = { version, mode };
+  }
+
+  /** Both views at full quality, now. */
+  function render() {
+    draw('full');
   }
 
   /** Both views side by side, each `scale` × the on-screen size of the first view, on clear
@@ -247,20 +332,20 @@ export function createViews(
     renderer.setPixelRatio(1);
     renderer.setSize(2 * W, H, false);
     renderer.setClearColor(background, 1);
+    comp.clearColor = background;
+    comp.resize([
+      [W, H],
+      [W, H],
+    ]);
     camera.aspect = W / H;
     camera.updateProjectionMatrix();
-    LAYERS.forEach((layer, i) => {
-      renderer.setViewport(i * W, 0, W, H);
-      renderer.setScissor(i * W, 0, W, H);
-      camera.layers.set(0);
-      camera.layers.enable(layer);
-      renderer.render(scene, camera);
-    });
+    LAYERS.forEach((layer, i) => comp.full(i, MASKS[i], { x: i * W, y: 0, w: W, h: H }));
     const out = document.createElement('canvas');
     out.width = 2 * W;
     out.height = H;
     out.getContext('2d').drawImage(canvas, 0, 0);
     renderer.setClearColor(clear, 1);
+    comp.clearColor = clear;
     const keep = refit;
     refit = null; // the camera stays where it is
     layout();
@@ -273,7 +358,8 @@ export function createViews(
   function setClearColor(hex) {
     clear = hex;
     renderer.setClearColor(clear, 1);
-    dirty = true;
+    comp.clearColor = clear;
+    changed();
   }
 
   return {
@@ -291,6 +377,10 @@ export function createViews(
     render,
     update,
     invalidate,
+    invalidateFrame,
+    stats,
+    /** Draw both views now by one path ('full', 'fast', 'composite'): for tools comparing them. */
+    drawAs: (mode) => (mode !== 'composite' || comp.ready(version)) && (draw(mode), true),
     rects,
     viewAt,
     getView,

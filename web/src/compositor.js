@@ -1,0 +1,505 @@
+// How the views reach the screen (views.js decides when): three render paths over offscreen
+// targets, so that software WebGL (SwiftShader, no GPU) stays fluid.
+//
+// - full(i): the whole scene of view i, 4× multisampled, copied to the canvas: the frame at rest,
+//   the same pixels as a direct render.
+// - fast(i, s): the whole scene without multisampling at s × the resolution, scaled up: while
+//   the camera moves or new results arrive in quick succession (a slider drag).
+// - composite(i): playback. Only the moving objects (arms, current markers: layer movingLayer;
+//   the arrows: overlayLayer) are drawn; the static layer comes from a cache built once per
+//   camera/scene/display change (build steps, one per animation frame when idle):
+//     A  the static scene (opaque and transparent), multisampled: what the view shows where no
+//        moving object is;
+//     B  the depth of the static opaque objects: moving objects are depth-tested against it;
+//     L₁…L₄ the transparent static objects (the surfaces, ghosts: glassLayer) depth-peeled in
+//        front of B: colour, alpha, depth and draw rank of the 1st … 4th nearest transparent
+//        fragment, in one float texel per layer (colour packed as a 24-bit integer, exact in a
+//        float; the rank: the object's place in A's transparent draw order, ×2, +1 for a front
+//        face, as three.js draws a double-sided transparent object's back faces first).
+//   Per frame, A is copied over the box the moving objects cover now and covered at the previous
+//   frame (the canvas keeps its drawing buffer); the moving objects are drawn (multisampled)
+//   into M over B's depth; where M covers a pixel, the peeled layers nearer than M are blended
+//   over it in their draw order (at most 4 are kept) and the result blended over A by M's
+//   coverage; the arrows are drawn last, as in a full render (they ignore depth). The surfaces
+//   over an arm behind them are blended as in a full render (except the order of two fragments
+//   of one object and face at one pixel, e.g. a torus seen edge-on, taken far to near), and a
+//   frame costs a few textured quads instead of the surfaces' triangles.
+//
+// Render targets hold the colour exactly as the canvas would (sRGB-encoded bytes, blending in
+// that space): three.js writes a render target's colour in linear space unless it is an XR
+// target, whose texture colour space it writes; the targets are flagged so, with an RGBA8
+// format (no sRGB decoding on write or read).
+import * as THREE from 'three';
+
+/** Layers (views.js sets the camera): 0 and the view's layer (1, 2) are static opaque objects;
+ * these four per view layer (1 linear, 2 velocity) the rest. */
+export const GLASS_COMMON = 6;
+export const glassLayer = (viewLayer) => 6 + viewLayer; // 7, 8: transparent static objects of one view
+export const movingLayer = (viewLayer) => 8 + viewLayer; // 9, 10: moved by playback
+export const overlayLayer = (viewLayer) => 10 + viewLayer; // 11, 12: arrows (no depth test)
+
+const PEELS = 4;
+const CLEAR_NONE = new THREE.Color(0, 0, 0);
+
+function mask(bits) {
+  const l = new THREE.Layers();
+  l.disableAll();
+  for (const b of bits) l.enable(b);
+  return l.mask;
+}
+
+/** The camera masks of view `layer`. */
+export function masks(layer) {
+  const opaque = [0, layer];
+  const glass = [GLASS_COMMON, glassLayer(layer)];
+  const moving = [movingLayer(layer)];
+  const overlay = [overlayLayer(layer)];
+  return {
+    full: mask([...opaque, ...glass, ...moving, ...overlay]),
+    static: mask([...opaque, ...glass]),
+    opaque: mask(opaque),
+    glass: mask(glass),
+    moving: mask(moving),
+    overlay: mask(overlay),
+  };
+}
+
+function target(w, h, { samples = 0, depth = false, linear = false, float = false } = {}) {
+  const filter = linear ? THREE.LinearFilter : THREE.NearestFilter;
+  const rt = new THREE.WebGLRenderTarget(w, h, {
+    samples,
+    minFilter: filter,
+    magFilter: filter,
+    depthBuffer: true,
+    type: float ? THREE.FloatType : THREE.UnsignedByteType,
+    depthTexture: depth ? new THREE.DepthTexture(w, h, THREE.FloatType) : null,
+  });
+  rt.isXRRenderTarget = true; // see the header: colour written as the canvas holds it
+  rt.texture.colorSpace = THREE.SRGBColorSpace;
+  rt.texture.internalFormat = float ? 'RGBA32F' : 'RGBA8';
+  return rt;
+}
+
+const QUAD_VERTEX = 'varying vec2 vUv; void main() { vUv = uv; gl_Position = vec4(position.xy, 0.0, 1.0); }';
+
+function quadMaterial(fragmentShader, uniforms, extra = {}) {
+  return new THREE.ShaderMaterial({
+    uniforms,
+    vertexShader: QUAD_VERTEX,
+    fragmentShader,
+    depthTest: false,
+    depthWrite: false,
+    ...extra,
+  });
+}
+
+const COPY = `uniform sampler2D tSrc; varying vec2 vUv;
+void main() { gl_FragColor = texture2D(tSrc, vUv); }`;
+
+// Depth of B into the bound target's depth buffer (colour untouched).
+const DEPTH_FILL = `uniform sampler2D tDepth; uniform vec2 uOrigin;
+void main() { gl_FragDepth = texelFetch(tDepth, ivec2(gl_FragCoord.xy - uOrigin), 0).x; }`;
+
+// The moving objects' colour (M) under the peeled layers nearer than them, with M's coverage as
+// alpha (blended over A). A layer texel: (colour as r·65536 + g·256 + b, alpha, depth, –).
+const COMPOSITE = `uniform sampler2D tM; uniform sampler2D tMDepth; uniform sampler2D tL[${PEELS}];
+uniform vec2 uOrigin;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy - uOrigin);
+  vec4 m = texelFetch(tM, p, 0);
+  if (m.a <= 0.0) discard;
+  float dm = texelFetch(tMDepth, p, 0).x;
+  // The layers in front of M, in draw order: sort key rank + ½(1 − depth) (far first on a tie).
+  vec4 l[${PEELS}];
+  float k[${PEELS}];
+${Array.from(
+  { length: PEELS },
+  (_, i) => `  l[${i}] = texelFetch(tL[${i}], p, 0);
+  k[${i}] = l[${i}].y > 0.0 && l[${i}].z < dm ? l[${i}].w + 0.5 * (1.0 - l[${i}].z) : 1e9;
+`,
+).join('')}${[
+  [0, 1],
+  [2, 3],
+  [0, 2],
+  [1, 3],
+  [1, 2],
+]
+  .map(
+    ([a, b]) => `  if (k[${b}] < k[${a}]) {
+    vec4 tl = l[${a}]; l[${a}] = l[${b}]; l[${b}] = tl;
+    float tk = k[${a}]; k[${a}] = k[${b}]; k[${b}] = tk;
+  }
+`,
+  )
+  .join('')}  vec3 c = m.rgb / m.a;
+${Array.from(
+  { length: PEELS },
+  (
+    _,
+    i,
+  ) => `  if (k[${i}] < 1e8) c = mix(c, mod(floor(l[${i}].x / vec3(65536.0, 256.0, 1.0)), 256.0) / 255.0, l[${i}].y);
+`,
+).join('')}  gl_FragColor = vec4(c, m.a);
+}`;
+
+export function createCompositor(renderer, scene, camera) {
+  const ortho = new THREE.OrthographicCamera(-1, 1, 1, -1, 0, 1);
+  const quad = new THREE.Mesh(new THREE.PlaneGeometry(2, 2));
+  quad.frustumCulled = false;
+  const copyMat = quadMaterial(COPY, { tSrc: { value: null } });
+  const fillMat = quadMaterial(
+    DEPTH_FILL,
+    { tDepth: { value: null }, uOrigin: { value: new THREE.Vector2() } },
+    { depthTest: true, depthWrite: true, depthFunc: THREE.AlwaysDepth, colorWrite: false },
+  );
+  const fillQuad = new THREE.Mesh(quad.geometry, fillMat);
+  fillQuad.frustumCulled = false;
+  fillQuad.renderOrder = -1e9;
+  fillQuad.visible = false;
+  scene.add(fillQuad);
+  const compMat = quadMaterial(
+    COMPOSITE,
+    {
+      tM: { value: null },
+      tMDepth: { value: null },
+      tL: { value: [] },
+      uOrigin: { value: new THREE.Vector2() },
+    },
+    { transparent: true, blending: THREE.NormalBlending },
+  );
+
+  // Per view: {w, h, full, fast, A, B, L[], M}; built lazily at the view's size in device px.
+  let views = [];
+  let clearHex = 0x000000;
+  const cache = { version: -1, steps: null };
+
+  function drawQuad(material) {
+    quad.material = material;
+    const auto = renderer.autoClear;
+    renderer.autoClear = false;
+    renderer.render(quad, ortho);
+    renderer.autoClear = auto;
+  }
+
+  function dispose() {
+    for (const v of views)
+      for (const rt of [v.full, v.fast, v.A, v.B, v.M, ...v.L]) {
+        rt?.depthTexture?.dispose();
+        rt?.dispose();
+      }
+    views = [];
+    cache.version = -1;
+    cache.steps = null;
+  }
+
+  /** The views' sizes in device pixels (width, height each). */
+  function resize(sizes) {
+    if (views.length === sizes.length && views.every((v, i) => v.w === sizes[i][0] && v.h === sizes[i][1]))
+      return;
+    dispose();
+    views = sizes.map(([w, h]) => ({ w, h, full: null, fast: null, A: null, B: null, M: null, L: [] }));
+  }
+
+  const rtOf = (v, key, opts, w = v.w, h = v.h) => {
+    if (!v[key] || v[key].width !== w || v[key].height !== h) {
+      v[key]?.depthTexture?.dispose();
+      v[key]?.dispose();
+      v[key] = target(w, h, opts);
+    }
+    return v[key];
+  };
+
+  /** Render `layersMask` of the scene into `rt`, cleared to the clear colour (or to nothing). */
+  function renderInto(rt, layersMask, { transparentClear = false } = {}) {
+    renderer.setRenderTarget(rt);
+    if (transparentClear) renderer.setClearColor(CLEAR_NONE, 0);
+    renderer.clear();
+    camera.layers.mask = layersMask;
+    const auto = renderer.autoClear;
+    renderer.autoClear = false;
+    renderer.render(scene, camera);
+    renderer.autoClear = auto;
+    if (transparentClear) renderer.setClearColor(clearHex, 1);
+  }
+
+  /** Copy `rt`'s colour into view rect `r` (canvas pixels, GL origin) of the canvas. */
+  function toCanvas(rt, r) {
+    renderer.setRenderTarget(null);
+    renderer.setViewport(r.x, r.y, r.w, r.h);
+    renderer.setScissor(r.x, r.y, r.w, r.h);
+    copyMat.uniforms.tSrc.value = rt.texture;
+    drawQuad(copyMat);
+  }
+
+  /** The whole of view i at full quality. */
+  function full(i, m, r) {
+    const v = views[i];
+    delete v.prevBox;
+    const rt = rtOf(v, 'full', { samples: 4 });
+    renderInto(rt, m.full);
+    toCanvas(rt, r);
+  }
+
+  /** The whole of view i, not multisampled, at `scale` of the resolution. */
+  function fast(i, m, r, scale) {
+    const v = views[i];
+    delete v.prevBox;
+    const w = Math.max(1, Math.round(v.w * scale));
+    const h = Math.max(1, Math.round(v.h * scale));
+    const rt = rtOf(v, 'fast', { linear: true }, w, h);
+    renderInto(rt, m.full);
+    toCanvas(rt, r);
+  }
+
+  // ---- the static cache ----------------------------------------------------------------------
+
+  // Peeling copies of the transparent materials: opaque writes (no blending) of colour, alpha and
+  // depth, dropping fragments behind B or not behind the previous layer.
+  const peelUniforms = {
+    tPeelPrev: { value: null },
+    tPeelOpaque: { value: null },
+    uPeelFirst: { value: true },
+  };
+  const peelMats = new WeakMap();
+  function peelOf(mat) {
+    let p = peelMats.get(mat);
+    if (!p) {
+      p = mat.clone();
+      p.userData.rank = { value: 0 };
+      p.onBeforeCompile = (shader) => {
+        Object.assign(shader.uniforms, peelUniforms, { uPeelRank: p.userData.rank });
+        shader.fragmentShader = shader.fragmentShader.replace(
+          'void main() {',
+          `uniform sampler2D tPeelPrev; uniform sampler2D tPeelOpaque; uniform bool uPeelFirst;
+uniform float uPeelRank;
+void main() {
+  ivec2 peelP = ivec2(gl_FragCoord.xy);
+  if (gl_FragCoord.z >= texelFetch(tPeelOpaque, peelP, 0).x) discard;
+  vec4 peelPrev = texelFetch(tPeelPrev, peelP, 0);
+  if (!uPeelFirst && (peelPrev.y <= 0.0 || gl_FragCoord.z <= peelPrev.z)) discard;`,
+        );
+        // Pack colour (as the canvas would hold it), alpha and depth into the float texel.
+        const end = shader.fragmentShader.lastIndexOf('}');
+        shader.fragmentShader =
+          shader.fragmentShader.slice(0, end) +
+          `  vec3 peelC = floor(clamp(gl_FragColor.rgb, 0.0, 1.0) * 255.0 + 0.5);
+  gl_FragColor = vec4(dot(peelC, vec3(65536.0, 256.0, 1.0)), gl_FragColor.a, gl_FragCoord.z,
+    2.0 * uPeelRank + (gl_FrontFacing ? 1.0 : 0.0));
+}`;
+      };
+      p.customProgramCacheKey = () => 'velocurve-peel';
+      peelMats.set(mat, p);
+    }
+    p.color.copy(mat.color);
+    p.opacity = mat.opacity;
+    p.side = mat.side;
+    p.transparent = false;
+    p.blending = THREE.NoBlending;
+    p.depthWrite = true;
+    p.depthTest = true;
+    return p;
+  }
+
+  function glassObjects(glassMask) {
+    const out = [];
+    const test = new THREE.Layers();
+    test.mask = glassMask;
+    scene.traverse((o) => {
+      if ((o.isMesh || o.isInstancedMesh) && o.layers.test(test) && o.material?.transparent) out.push(o);
+    });
+    return out;
+  }
+
+  /** Render A, noting the order in which the transparent objects are drawn. */
+  function renderA(v, m) {
+    const glass = glassObjects(m.glass);
+    v.ranks = new Map();
+    const hooks = glass.map((o) => {
+      const before = o.onBeforeRender;
+      o.onBeforeRender = (...args) => {
+        if (!v.ranks.has(o)) v.ranks.set(o, v.ranks.size);
+        before.apply(o, args);
+      };
+      return [o, before];
+    });
+    try {
+      renderInto(rtOf(v, 'A', { samples: 4 }), m.static);
+    } finally {
+      for (const [o, before] of hooks) o.onBeforeRender = before;
+    }
+  }
+
+  function withPeelMaterials(v, glassMask, fn) {
+    const swapped = [];
+    for (const o of glassObjects(glassMask)) {
+      swapped.push([o, o.material]);
+      o.material = peelOf(o.material);
+      o.material.userData.rank.value = v.ranks.get(o) ?? 0;
+    }
+    try {
+      fn();
+    } finally {
+      for (const [o, m] of swapped) o.material = m;
+    }
+  }
+
+  /** The cache's build steps for the views' masks, as functions. */
+  function steps(allMasks) {
+    const out = [];
+    allMasks.forEach((m, i) => {
+      const v = views[i];
+      out.push(() => renderA(v, m));
+      out.push(() => renderInto(rtOf(v, 'B', { depth: true }), m.opaque));
+      for (let k = 0; k < PEELS; k++) {
+        out.push(() => {
+          rtOf(v.L, k, { float: true }, v.w, v.h);
+          peelUniforms.tPeelOpaque.value = v.B.depthTexture;
+          peelUniforms.uPeelFirst.value = k === 0;
+          peelUniforms.tPeelPrev.value = k > 0 ? v.L[k - 1].texture : v.B.depthTexture;
+          withPeelMaterials(v, m.glass, () => renderInto(v.L[k], m.glass, { transparentClear: true }));
+        });
+      }
+    });
+    return out;
+  }
+
+  /** One build step of the cache for scene state `version`; true when the cache is complete. */
+  function buildStep(version, allMasks) {
+    if (cache.version === version && cache.steps === null) return true;
+    if (cache.version !== version || !cache.steps) {
+      cache.version = version;
+      cache.steps = steps(allMasks);
+    }
+    cache.steps.shift()();
+    renderer.setRenderTarget(null);
+    if (cache.steps.length === 0) cache.steps = null;
+    return cache.steps === null;
+  }
+
+  const ready = (version) => cache.version === version && cache.steps === null;
+
+  // The screen box of the moving objects of one view: their geometries' bounding boxes, placed
+  // and projected (the whole view when a box reaches the camera's near plane).
+  const _test = new THREE.Layers();
+  const _box = new THREE.Box3();
+  const _p = new THREE.Vector3();
+  /** [x0, y0, x1, y1] in the view's device pixels (GL origin), or null for none. */
+  function movingBox(layersMask, w, h) {
+    _test.mask = layersMask;
+    let box = null;
+    scene.updateMatrixWorld();
+    scene.traverseVisible((o) => {
+      if (!o.geometry || !o.layers.test(_test)) return;
+      const g = o.geometry;
+      // A line's points change in place (the arm's miss line): measured each time.
+      if (!g.boundingBox || o.isLine) g.computeBoundingBox();
+      _box.copy(g.boundingBox);
+      if (_box.isEmpty()) return;
+      let [x0, y0, x1, y1] = [Infinity, Infinity, -Infinity, -Infinity];
+      for (let c = 0; c < 8; c++) {
+        _p.set(
+          c & 1 ? _box.max.x : _box.min.x,
+          c & 2 ? _box.max.y : _box.min.y,
+          c & 4 ? _box.max.z : _box.min.z,
+        );
+        _p.applyMatrix4(o.matrixWorld).applyMatrix4(camera.matrixWorldInverse);
+        if (-_p.z <= camera.near) {
+          [x0, y0, x1, y1] = [0, 0, w, h];
+          break;
+        }
+        _p.applyMatrix4(camera.projectionMatrix);
+        const x = ((_p.x + 1) / 2) * w;
+        const y = ((_p.y + 1) / 2) * h;
+        x0 = Math.min(x0, x - 2);
+        y0 = Math.min(y0, y - 2);
+        x1 = Math.max(x1, x + 2);
+        y1 = Math.max(y1, y + 2);
+      }
+      if (!box) box = [x0, y0, x1, y1];
+      else box = [Math.min(box[0], x0), Math.min(box[1], y0), Math.max(box[2], x1), Math.max(box[3], y1)];
+    });
+    if (!box) return null;
+    const b = [Math.floor(box[0]), Math.floor(box[1]), Math.ceil(box[2]), Math.ceil(box[3])];
+    b[0] = Math.max(0, b[0]);
+    b[1] = Math.max(0, b[1]);
+    b[2] = Math.min(w, b[2]);
+    b[3] = Math.min(h, b[3]);
+    return b[2] > b[0] && b[3] > b[1] ? b : null;
+  }
+  const union = (a, b) =>
+    !a
+      ? b
+      : !b
+        ? a
+        : [Math.min(a[0], b[0]), Math.min(a[1], b[1]), Math.max(a[2], b[2]), Math.max(a[3], b[3])];
+
+  /** Playback frame of view i: moving objects over the cached static layer. Only the box of the
+   * moving objects now and at the previous composite is drawn (the canvas keeps its drawing
+   * buffer); after another path drew the view, all of it. */
+  function composite(i, m, r) {
+    const v = views[i];
+    const M = rtOf(v, 'M', { samples: 4, depth: true });
+    const mBox = movingBox(m.moving, v.w, v.h);
+    const all = union(mBox, movingBox(m.overlay, v.w, v.h));
+    const damage = v.prevBox === undefined ? [0, 0, v.w, v.h] : union(all, v.prevBox);
+    v.prevBox = all;
+    if (!damage) return;
+    const pr = renderer.getPixelRatio();
+    const scissor = ([x0, y0, x1, y1]) =>
+      renderer.setScissor(r.x + x0 / pr, r.y + y0 / pr, (x1 - x0) / pr, (y1 - y0) / pr);
+    const auto = renderer.autoClear;
+    renderer.autoClear = false;
+    if (mBox) {
+      M.scissor.set(mBox[0], mBox[1], mBox[2] - mBox[0], mBox[3] - mBox[1]);
+      M.scissorTest = true;
+      renderer.setRenderTarget(M);
+      renderer.setClearColor(CLEAR_NONE, 0);
+      renderer.clear();
+      renderer.setClearColor(clearHex, 1);
+      // B's depth first, then the moving objects, in one render (one multisample resolve): the
+      // fill quad ignores the camera and is drawn before every opaque object.
+      fillMat.uniforms.tDepth.value = v.B.depthTexture;
+      fillMat.uniforms.uOrigin.value.set(0, 0);
+      fillQuad.layers.mask = m.moving;
+      fillQuad.visible = true;
+      camera.layers.mask = m.moving;
+      renderer.render(scene, camera);
+      fillQuad.visible = false;
+    }
+    renderer.setRenderTarget(null);
+    renderer.setViewport(r.x, r.y, r.w, r.h);
+    scissor(damage);
+    copyMat.uniforms.tSrc.value = v.A.texture;
+    drawQuad(copyMat);
+    if (mBox) {
+      scissor(mBox);
+      const u = compMat.uniforms;
+      u.tM.value = M.texture;
+      u.tMDepth.value = M.depthTexture;
+      u.tL.value = v.L.map((l) => l.texture);
+      u.uOrigin.value.set(Math.round(r.x * pr), Math.round(r.y * pr));
+      drawQuad(compMat);
+    }
+    scissor(damage);
+    camera.layers.mask = m.overlay;
+    renderer.render(scene, camera);
+    renderer.autoClear = auto;
+  }
+
+  return {
+    resize,
+    full,
+    fast,
+    composite,
+    buildStep,
+    ready,
+    dispose,
+    invalidate() {
+      cache.version = -1;
+      cache.steps = null;
+    },
+    set clearColor(hex) {
+      clearHex = hex;
+    },
+  };
+}
