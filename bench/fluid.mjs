@@ -4,8 +4,8 @@
 // second, each a new result, and the final state drawn). bench/run.mjs calls pageFluid(); run
 // alone on an existing build:
 //
-//   node bench/fluid.mjs [--dist web/dist] [--runs 5] [--only first,playback,drag]
-//                        [--width 1400 --height 850] [--presets arm-24fps,viviani]
+//   node bench/fluid.mjs [--dist web/dist] [--runs 3] [--width 1400 --height 850]
+//                        [--presets arm-24fps,viviani] [--out FILE]
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -104,7 +104,9 @@ export async function playback(browser, url, viewport, preset, seconds = 4, init
     // playback as a user who presses Play a moment later sees it.
     const c0 = Date.now();
     const cached = await page
-      .waitForFunction(() => window.__velocurveRender?.stats.cacheReady, null, { timeout: 30000 })
+      .waitForFunction(() => !window.__velocurveRender || window.__velocurveRender.stats.cacheReady, null, {
+        timeout: 30000,
+      })
       .then(
         () => true,
         () => false,
@@ -118,7 +120,7 @@ export async function playback(browser, url, viewport, preset, seconds = 4, init
       window.__vcFluid.frames = [];
       window.__vcFluid.recording = true;
       window.__vcFluid.t0 = performance.now();
-      window.__vcFluid.render0 = { ...window.__velocurveRender.stats };
+      window.__vcFluid.render0 = { ...window.__velocurveRender?.stats };
       performance.clearMeasures('velocurve:frame');
     });
     await page.waitForTimeout(seconds * 1000);
@@ -130,7 +132,7 @@ export async function playback(browser, url, viewport, preset, seconds = 4, init
         frames: P.frames,
         measures,
         window: performance.now() - P.t0,
-        render: { ...window.__velocurveRender.stats },
+        render: { ...window.__velocurveRender?.stats },
       };
     });
     const secs = r.window / 1000;
@@ -155,8 +157,10 @@ export async function playback(browser, url, viewport, preset, seconds = 4, init
   }
 }
 
-/** Drag the default scene's r slider across its range for `seconds` and count the redraws that
- * showed a new result; then check the final state is drawn. */
+/** Drag the default scene's r slider for `seconds` and count the redraws that showed a new
+ * result; then check the final state is drawn. The drag is driven inside the page as Chromium
+ * delivers a real one: one `input` event per animation frame (pointer moves are coalesced and
+ * aligned to frames), the value moving back and forth over a quarter of the slider's range. */
 export async function drag(browser, url, viewport, seconds = 3) {
   const { context, page, errors } = await newPage(browser, viewport);
   try {
@@ -164,52 +168,54 @@ export async function drag(browser, url, viewport, seconds = 3) {
     await page.waitForSelector('body[data-ready="true"]', { timeout: 30000 });
     await page.waitForFunction(() => document.body.dataset.busy === 'false', null, { timeout: 30000 });
     await page.waitForTimeout(500);
-    const slider = page.locator('#param-r');
-    await slider.scrollIntoViewIfNeeded();
-    const box = await slider.boundingBox();
-    const y = box.y + box.height / 2;
-    const x0 = box.x + box.width * 0.5;
-    const x1 = box.x + box.width * 0.8;
     const rev0 = Number(await page.evaluate(() => document.body.dataset.revision));
-    await page.mouse.move(x0, y);
-    await page.mouse.down();
-    await page.evaluate(() => {
-      window.__vcFluid.frames = [];
-      window.__vcFluid.recording = true;
-      window.__vcFluid.t0 = performance.now();
-    });
-    const steps = Math.round(seconds * 60);
-    const t0 = Date.now();
-    for (let i = 1; i <= steps; i++) {
-      // A pointer move every 1/60 s (as a mouse sends them), back and forth.
-      const u = i / steps;
-      const f = u < 0.5 ? 2 * u : 2 - 2 * u;
-      await page.mouse.move(x0 + (x1 - x0) * (0.25 + 0.75 * f), y);
-      const wait = t0 + (i * 1000) / 60 - Date.now();
-      if (wait > 0) await page.waitForTimeout(wait);
-    }
-    const tEnd = await page.evaluate(() => performance.now());
-    await page.mouse.up();
-    const target = await page.evaluate(() => Number(document.getElementById('param-r').value));
+    const r0 = await page.evaluate(
+      (seconds) =>
+        new Promise((resolve) => {
+          const P = window.__vcFluid;
+          const el = document.getElementById('param-r');
+          const lo = parseFloat(el.min);
+          const hi = parseFloat(el.max);
+          const a = lo + 0.55 * (hi - lo);
+          const b = lo + 0.8 * (hi - lo);
+          P.frames = [];
+          P.recording = true;
+          const t0 = performance.now();
+          let inputs = 0;
+          const move = () => {
+            const u = (performance.now() - t0) / (seconds * 1000);
+            if (u >= 1) {
+              resolve({ t0, tEnd: performance.now(), inputs, value: el.value });
+              return;
+            }
+            const f = u < 0.5 ? 2 * u : 2 - 2 * u;
+            el.value = String(a + (b - a) * f);
+            el.dispatchEvent(new Event('input', { bubbles: true }));
+            inputs++;
+            requestAnimationFrame(move);
+          };
+          requestAnimationFrame(move);
+        }),
+      seconds,
+    );
     await page.waitForFunction(() => document.body.dataset.busy === 'false', null, { timeout: 30000 });
-    await page.waitForTimeout(400);
-    const r = await page.evaluate((tEnd) => {
+    await page.waitForTimeout(600);
+    const r = await page.evaluate(() => {
       const P = window.__vcFluid;
       P.recording = false;
       return {
         frames: P.frames,
-        t0: P.t0,
-        tEnd,
         finalR: window.__velocurve.state.scene.params.r,
         revision: Number(document.body.dataset.revision),
+        stats: { ...window.__velocurveRender?.stats },
       };
-    }, tEnd);
+    });
     // Redraws: animation frames that showed a newer bundle revision than the frame before.
     let last = rev0;
     let redraws = 0;
     const at = [];
     for (const [t, , , rev] of r.frames) {
-      if (t > r.tEnd) break;
+      if (t > r0.tEnd) break;
       if (rev > last) {
         redraws++;
         at.push(t);
@@ -218,17 +224,20 @@ export async function drag(browser, url, viewport, seconds = 3) {
     }
     const lastFrameRev = r.frames.length ? r.frames[r.frames.length - 1][3] : -1;
     const gaps = at.slice(1).map((t, i) => t - at[i]);
+    const secs = (r0.tEnd - r0.t0) / 1000;
+    const target = +parseFloat(r0.value).toPrecision(12);
     return {
       ...(await pixelRatio(page)),
-      seconds: (r.tEnd - r.t0) / 1000,
+      seconds: secs,
+      inputs: r0.inputs,
       redraws,
-      redraws_per_s: redraws / ((r.tEnd - r.t0) / 1000),
+      redraws_per_s: redraws / secs,
       gap_ms_median: median(gaps),
-      gap_ms_max: Math.max(...gaps),
+      gap_ms_max: gaps.length ? Math.max(...gaps) : NaN,
       bundles: r.revision - rev0,
       final_value: target,
-      final_drawn: Math.abs(r.finalR - +target.toPrecision(12)) < 1e-9 && lastFrameRev === r.revision,
-      finalR: r.finalR,
+      final_drawn: Math.abs(r.finalR - target) < 1e-9 && lastFrameRev === r.revision,
+      render: r.stats,
       errors,
     };
   } finally {
@@ -236,55 +245,241 @@ export async function drag(browser, url, viewport, seconds = 3) {
   }
 }
 
+/** The WebGL renderer string (SwiftShader: no GPU) and the animation-frame rate of a canvas of
+ * the views' size that is only cleared every frame: the most this machine delivers right now. */
+export async function floor(browser, viewport, size, seconds = 2) {
+  const context = await browser.newContext({ viewport, deviceScaleFactor: 1 });
+  try {
+    const page = await context.newPage();
+    await page.setContent(`<canvas id="c" width="${size[0]}" height="${size[1]}"></canvas>`);
+    return await page.evaluate(async (seconds) => {
+      const gl = document.getElementById('c').getContext('webgl2', { preserveDrawingBuffer: true });
+      const info = gl.getExtension('WEBGL_debug_renderer_info');
+      const renderer = info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER);
+      let n = 0;
+      const t0 = performance.now();
+      await new Promise((done) => {
+        const f = () => {
+          gl.clearColor(n % 2, 0, 0, 1);
+          gl.clear(gl.COLOR_BUFFER_BIT);
+          n++;
+          if (performance.now() - t0 < seconds * 1000) requestAnimationFrame(f);
+          else done();
+        };
+        requestAnimationFrame(f);
+      });
+      return { renderer, raf_per_s: n / ((performance.now() - t0) / 1000) };
+    }, seconds);
+  } finally {
+    await context.close();
+  }
+}
+
+/** Everything above, `runs` times in turn (so that the load of the machine spreads over all),
+ * medians; on the page served at `url`. */
+export async function pageFluid(
+  browser,
+  url,
+  { runs = 3, viewport = VIEWPORT, presets = PRESETS_PLAYED } = {},
+) {
+  const out = { viewport, runs, first: [], playback: {}, drag: [], floor: [] };
+  for (const p of presets) out.playback[p] = [];
+  for (let i = 0; i < runs; i++) {
+    out.first.push(await firstFrame(browser, url, viewport));
+    for (const p of presets) out.playback[p].push(await playback(browser, url, viewport, p));
+    out.drag.push(await drag(browser, url, viewport));
+    out.floor.push(await floor(browser, viewport, out.playback[presets[0]][0].canvas));
+    log(
+      `fluid ${i + 1}/${runs}: first frame ${out.first[i].first_frame_ms?.toFixed(0)} ms; ` +
+        presets
+          .map((p) => {
+            const r = out.playback[p][i];
+            return `${p} ${r.raf_per_s.toFixed(1)} rAF/s, ${r.distinct_frames_per_s.toFixed(1)} frames/s, ${r.main_ms_median.toFixed(2)} ms`;
+          })
+          .join('; ') +
+        `; drag ${out.drag[i].redraws_per_s.toFixed(1)} redraws/s; floor ${out.floor[i].raf_per_s.toFixed(1)} rAF/s`,
+    );
+  }
+  out.summary = summarise(out, presets);
+  return out;
+}
+
+function summarise(out, presets) {
+  const med = (list, key) => median(list.map((x) => x[key]));
+  return {
+    viewport: out.viewport,
+    canvas: out.playback[presets[0]][0].canvas,
+    pixel_ratio: out.playback[presets[0]][0].render.pixelRatio ?? out.playback[presets[0]][0].dpr,
+    renderer: out.floor[0].renderer,
+    gpu: !/swiftshader|llvmpipe|software/i.test(out.floor[0].renderer),
+    floor_raf_per_s: med(out.floor, 'raf_per_s'),
+    first_frame_ms: med(out.first, 'first_frame_ms'),
+    ready_ms: med(out.first, 'ready_ms'),
+    playback: Object.fromEntries(
+      presets.map((p) => [
+        p,
+        {
+          raf_per_s: med(out.playback[p], 'raf_per_s'),
+          distinct_frames_per_s: med(out.playback[p], 'distinct_frames_per_s'),
+          main_ms: med(out.playback[p], 'main_ms_median'),
+          cache_wait_ms: med(out.playback[p], 'cache_wait_ms'),
+          composited: out.playback[p].map((r) => r.render.composite ?? 0),
+        },
+      ]),
+    ),
+    drag: {
+      redraws_per_s: med(out.drag, 'redraws_per_s'),
+      gap_ms_median: med(out.drag, 'gap_ms_median'),
+      final_drawn: out.drag.every((d) => d.final_drawn),
+      fast_scale: med(
+        out.drag.map((d) => d.render),
+        'scale',
+      ),
+    },
+  };
+}
+
+/** pageFluid() results of single runs, merged and summarised again. */
+function mergeRuns(list) {
+  const m = { ...list[0], first: [], drag: [], floor: [], playback: {} };
+  for (const r of list) {
+    m.first.push(...r.first);
+    m.drag.push(...r.drag);
+    m.floor.push(...r.floor);
+    for (const [p, v] of Object.entries(r.playback)) (m.playback[p] ??= []).push(...v);
+  }
+  m.runs = list.length;
+  m.summary = summarise(m, Object.keys(m.playback));
+  return m;
+}
+
+export const VIEWPORT = { width: 1400, height: 850 };
+export const PRESETS_PLAYED = ['arm-24fps', 'viviani'];
+
+/** The issue-15 budgets. */
+export const FLUID_BUDGETS = {
+  first_frame_ms: 1000,
+  playback_fps: 23,
+  frame_main_ms: 4,
+  drag_redraws_per_s: 10,
+};
+
+/** Budget rows {name, measured, budget, met, note} of a pageFluid() summary. */
+export function fluidBudgets(sum, B = FLUID_BUDGETS) {
+  const rows = [];
+  const add = (name, measured, budget, met, note = '') => rows.push({ name, measured, budget, met, note });
+  add(
+    `first frame ≤ ${B.first_frame_ms} ms (${sum.viewport.width}×${sum.viewport.height})`,
+    sum.first_frame_ms,
+    B.first_frame_ms,
+    sum.first_frame_ms <= B.first_frame_ms,
+    `data ready at ${Math.round(sum.ready_ms)} ms`,
+  );
+  for (const [p, r] of Object.entries(sum.playback)) {
+    const fps = Math.min(r.raf_per_s, r.distinct_frames_per_s);
+    add(
+      `playback ${p}: ≥ ${B.playback_fps} frames shown per s`,
+      fps,
+      B.playback_fps,
+      fps >= B.playback_fps,
+      `rAF ${r.raf_per_s.toFixed(1)}/s, distinct frames ${r.distinct_frames_per_s.toFixed(1)}/s`,
+    );
+    add(
+      `playback ${p}: ≤ ${B.frame_main_ms} ms main thread per frame`,
+      r.main_ms,
+      B.frame_main_ms,
+      r.main_ms <= B.frame_main_ms,
+      "the page's 'velocurve:frame' measures",
+    );
+  }
+  add(
+    `slider drag: ≥ ${B.drag_redraws_per_s} redraws per s, final state drawn`,
+    sum.drag.redraws_per_s,
+    B.drag_redraws_per_s,
+    sum.drag.redraws_per_s >= B.drag_redraws_per_s && sum.drag.final_drawn,
+    `final state drawn: ${sum.drag.final_drawn}`,
+  );
+  return rows;
+}
+
+/** Printed lines of a summary: the set-up, then the numbers. */
+export function fluidLines(sum) {
+  const f = (x, d = 1) => (Number.isFinite(x) ? x.toFixed(d) : String(x));
+  const lines = [
+    `fluid: viewport ${sum.viewport.width}×${sum.viewport.height} CSS px, device pixel ratio ${sum.pixel_ratio}, canvas ${sum.canvas.join('×')} px, medians of ${sum.runs ?? '?'} runs`,
+    `fluid: WebGL renderer "${sum.renderer}"` +
+      (sum.gpu ? '' : ' — no GPU here: software WebGL; a real GPU was not measured'),
+    `fluid: floor (a canvas of that size only cleared every frame): ${f(sum.floor_raf_per_s)} rAF/s on this machine now`,
+    `fluid: first frame ${f(sum.first_frame_ms, 0)} ms (data ready ${f(sum.ready_ms, 0)} ms)`,
+  ];
+  for (const [p, r] of Object.entries(sum.playback))
+    lines.push(
+      `fluid: playback ${p}: ${f(r.raf_per_s)} rAF/s, ${f(r.distinct_frames_per_s)} distinct frames/s, main thread ${f(r.main_ms, 2)} ms/frame (static layer cached after ${f(r.cache_wait_ms, 0)} ms)`,
+    );
+  lines.push(
+    `fluid: slider drag: ${f(sum.drag.redraws_per_s)} redraws/s (median gap ${f(sum.drag.gap_ms_median, 0)} ms, fast-frame scale ${f(sum.drag.fast_scale, 2)}), final state drawn: ${sum.drag.final_drawn}`,
+  );
+  return lines;
+}
+
 async function main() {
   const argv = process.argv.slice(2);
   const opt = (n, d) => (argv.includes(n) ? argv[argv.indexOf(n) + 1] : d);
   const dir = path.resolve(opt('--dist', path.join(ROOT, 'web/dist')));
   const runs = Number(opt('--runs', 3));
-  const only = opt('--only', 'first,playback,drag').split(',');
-  const viewport = { width: Number(opt('--width', 1400)), height: Number(opt('--height', 850)) };
-  const presets = opt('--presets', 'arm-24fps,viviani').split(',');
-  const inits = opt('--init') ? JSON.parse(opt('--init')) : [null];
+  const viewport = {
+    width: Number(opt('--width', VIEWPORT.width)),
+    height: Number(opt('--height', VIEWPORT.height)),
+  };
+  const presets = opt('--presets', PRESETS_PLAYED.join(',')).split(',');
   const server = await startServer({ dir });
   const browser = await launch();
-  const out = { loadavg_start: os.loadavg(), viewport };
+  const loadStart = os.loadavg();
+  // --compare DIR: another build measured in alternation with this one (before/after pairs).
+  const other = opt('--compare') ? await startServer({ dir: path.resolve(opt('--compare')) }) : null;
+  let out;
+  let outOther = null;
   try {
-    for (let i = 0; i < runs; i++) {
-      if (only.includes('first')) {
-        const f = await firstFrame(browser, server.url, viewport);
-        log(
-          `first frame ${f.first_frame_ms?.toFixed(0)} ms (presented ${f.presented_ms?.toFixed(0)}, ready ${f.ready_ms?.toFixed(0)}) ${f.errors.join(' ')}`,
-        );
-        (out.first ??= []).push(f);
+    if (!other) out = await pageFluid(browser, server.url, { runs, viewport, presets });
+    else {
+      const a = [];
+      const b = [];
+      for (let i = 0; i < runs; i++) {
+        b.push(await pageFluid(browser, other.url, { runs: 1, viewport, presets }));
+        a.push(await pageFluid(browser, server.url, { runs: 1, viewport, presets }));
       }
-      if (only.includes('playback')) {
-        for (const p of presets)
-          for (const init of inits) {
-            const r = await playback(browser, server.url, viewport, p, 4, init);
-            log(
-              `playback ${p} ${init ?? ''}: raf ${r.raf_per_s.toFixed(1)}/s, frames shown ${r.distinct_frames_per_s.toFixed(1)}/s, main ${r.main_ms_median.toFixed(2)} ms (p90 ${r.main_ms_p90?.toFixed(2)}), canvas ${r.canvas} ${JSON.stringify(r.render)} ${r.errors.join(' ')}`,
-            );
-            (out[p] ??= []).push(r);
-          }
-      }
-      if (only.includes('drag')) {
-        const d = await drag(browser, server.url, viewport);
-        log(
-          `drag: ${d.redraws_per_s.toFixed(1)} redraws/s (${d.redraws} in ${d.seconds.toFixed(1)} s, gap median ${d.gap_ms_median?.toFixed(0)} max ${d.gap_ms_max?.toFixed(0)} ms), final drawn ${d.final_drawn} ${d.errors.join(' ')}`,
-        );
-        (out.drag ??= []).push(d);
-      }
+      out = mergeRuns(a);
+      outOther = mergeRuns(b);
     }
   } finally {
     await browser.close();
     await server.close();
+    await other?.close();
   }
-  out.loadavg_end = os.loadavg();
-  log(
-    `load average ${out.loadavg_start.map((x) => x.toFixed(2))} → ${out.loadavg_end.map((x) => x.toFixed(2))}`,
+  out.summary.runs = runs;
+  out.loadavg = { start: loadStart, end: os.loadavg() };
+  const lines = [];
+  if (outOther) {
+    outOther.summary.runs = runs;
+    lines.push(`--- ${opt('--compare')} (measured in turn with the next)`, ...fluidLines(outOther.summary));
+    for (const b of fluidBudgets(outOther.summary))
+      lines.push(
+        `  ${b.met ? 'met   ' : 'MISSED'} ${b.name.padEnd(58)} ${Number.isFinite(b.measured) ? b.measured.toFixed(1).padStart(8) : b.measured}  ${b.note}`,
+      );
+    lines.push(`--- ${dir}`);
+    out.compare = { dir: opt('--compare'), ...outOther };
+  }
+  lines.push(...fluidLines(out.summary));
+  lines.push(
+    `fluid: load average ${loadStart.map((x) => x.toFixed(2)).join(' ')} → ${out.loadavg.end.map((x) => x.toFixed(2)).join(' ')} (${os.cpus().length} cores)`,
   );
+  for (const b of fluidBudgets(out.summary))
+    lines.push(
+      `  ${b.met ? 'met   ' : 'MISSED'} ${b.name.padEnd(58)} ${Number.isFinite(b.measured) ? b.measured.toFixed(1).padStart(8) : b.measured}  ${b.note}`,
+    );
+  console.log(lines.join('\n'));
   const file = opt('--out');
-  if (file) fs.writeFileSync(file, JSON.stringify(out, null, 2));
+  if (file) fs.writeFileSync(file, JSON.stringify(out, null, 2) + '\n');
 }
 
 if (process.argv[1] === fileURLToPath(import.meta.url)) main();

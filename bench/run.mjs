@@ -8,7 +8,8 @@
 //   --out FILE                    write the results there instead of bench/results.json
 //   --pkg DIR                     time another build of the wasm package (a folder under the
 //                                 repository root, e.g. target/pkg-simd) instead of web/pkg
-//   --no-page                     skip the page numbers (step 4)
+//   --no-page                     skip the page numbers (steps 4 and 5)
+//   --page-only                   only the page numbers (steps 4 and 5: no cargo, no kernels)
 //   --kernel a,b                  only these kernels (for experiments; implies --no-page)
 //
 // 1. native: the release bench binary (rust/cli/examples/bench.rs) on the kernels of
@@ -17,7 +18,11 @@
 //    into web/pkg by scripts/setup.sh), timed with performance.now() in bench/page.mjs;
 // 3. JS: the plain-JavaScript baseline (bench/baseline/) on the same scene, in the same session;
 // 4. the page: built with Vite into a temporary folder, served on 127.0.0.1: wasm and transfer
-//    sizes, time to the first rendered frame, main-thread time per frame during playback.
+//    sizes, time to the first rendered frame, main-thread time per frame during playback;
+// 5. the page's fluidity (bench/fluid.mjs, issue 15) at 1400×850, device pixel ratio 1: first
+//    frame, playback of the arm preset and of Viviani (rAF rate, distinct frames shown, main
+//    thread per frame), a slider drag on the default scene (redraws per second, final state),
+//    the WebGL renderer (SwiftShader here: no GPU) and the rAF rate of an empty canvas (floor).
 import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -25,6 +30,7 @@ import path from 'node:path';
 import zlib from 'node:zlib';
 import { fileURLToPath } from 'node:url';
 import { launch, startServer } from '../tests/e2e/harness.mjs';
+import { pageFluid, fluidBudgets, fluidLines, FLUID_BUDGETS } from './fluid.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const argv = process.argv.slice(2);
@@ -34,6 +40,7 @@ const option = (name) => {
   return i >= 0 ? argv[i + 1] : undefined;
 };
 const SMOKE = flag('--smoke');
+const PAGE_ONLY = flag('--page-only');
 const ONLY = option('--kernel')?.split(',');
 const OUT = path.resolve(option('--out') ?? path.join(ROOT, 'bench/results.json'));
 const log = (...a) => console.error('bench:', ...a);
@@ -51,7 +58,9 @@ export const BUDGETS = {
   wasm_gzip_kb: 150,
   page_gzip_kb: 350,
   first_frame_ms: 1000,
-  frame_main_ms: 2,
+  frame_main_ms: FLUID_BUDGETS.frame_main_ms,
+  playback_fps: FLUID_BUDGETS.playback_fps,
+  drag_redraws_per_s: FLUID_BUDGETS.drag_redraws_per_s,
 };
 
 function sh(cmd, args, opts = {}) {
@@ -323,6 +332,14 @@ async function pageNumbers(browser) {
       if (i === loads - 1) playback = await measurePlayback(browser, page);
       await context.close();
     }
+    let fluid = null;
+    try {
+      fluid = await pageFluid(browser, server.url, { runs: SMOKE ? 1 : 3 });
+      fluid.summary.runs = fluid.runs;
+    } catch (e) {
+      fluid = { error: e.message.split('\n')[0] };
+      log(`page: fluid: ${fluid.error}`);
+    }
     let profile = null;
     if (!SMOKE) {
       try {
@@ -332,6 +349,7 @@ async function pageNumbers(browser) {
       }
     }
     return {
+      fluid,
       profile,
       dist: built ? 'built for this run (vite build into a temporary folder)' : dir,
       wasm: wasmBuf ? { file: wasmFile, raw: wasmBuf.length, gzip: gz(wasmBuf) } : null,
@@ -534,6 +552,7 @@ function budgets(rows, page) {
   const out = [];
   if (ONLY || SMOKE) return out;
   const add = (name, measured, budget, ok, note = '') => out.push({ name, measured, budget, met: ok, note });
+  if (PAGE_ONLY) return pageBudgets(page, out, add);
   const full = (k, b) =>
     add(`${k} (wasm) ≤ ${b} ms`, r[k].wasm_ms, b, r[k].wasm_ms <= b, `native ${fmtMs(r[k].native_ms)}`);
   full('full_64', BUDGETS.full_64_ms);
@@ -565,6 +584,10 @@ function budgets(rows, page) {
     eot <= 10,
     `native ${fmtRatio(eotN)}×`,
   );
+  return pageBudgets(page, out, add);
+}
+
+function pageBudgets(page, out, add) {
   if (page && !page.error) {
     const kb = (b) => b / 1024;
     if (page.wasm) {
@@ -589,8 +612,15 @@ function budgets(rows, page) {
         : pb.cpu_ms_per_frame !== null
           ? [pb.cpu_ms_per_frame, 'main-thread CPU time (sampling profile) / animation frames']
           : [pb.raf_ms_median, 'requestAnimationFrame callback time'];
-    add(`playback ≤ ${BUDGETS.frame_main_ms} ms main thread per frame`, main, 2, main <= 2, how);
+    add(
+      `playback ≤ ${BUDGETS.frame_main_ms} ms main thread per frame (1280×720)`,
+      main,
+      BUDGETS.frame_main_ms,
+      main <= BUDGETS.frame_main_ms,
+      how,
+    );
   }
+  if (page?.fluid?.summary) out.push(...fluidBudgets(page.fluid.summary));
   return out;
 }
 
@@ -598,6 +628,26 @@ function printTable(rows, br, page, budgetRows) {
   const pad = (s, n) => String(s).padEnd(n);
   const padl = (s, n) => String(s).padStart(n);
   const lines = [];
+  if (rows.length) kernelLines(rows, br, lines, pad, padl);
+  pageLines(page, lines);
+  lines.push('');
+  if (SMOKE)
+    lines.push(
+      'smoke run: tiny sizes and one repetition, so the timings mean nothing and no budget is checked',
+    );
+  else if (budgetRows.length) lines.push('budgets:');
+  for (const b of budgetRows) {
+    const v = Number.isFinite(b.measured)
+      ? b.measured < 10
+        ? b.measured.toFixed(2)
+        : b.measured.toFixed(1)
+      : b.measured;
+    lines.push(`  ${b.met ? 'met   ' : 'MISSED'} ${pad(b.name, 58)} ${padl(v, 8)}  ${b.note}`);
+  }
+  console.log(lines.join('\n'));
+}
+
+function kernelLines(rows, br, lines, pad, padl) {
   lines.push(
     `${pad('kernel', 14)}${pad('per', 10)}${padl('native', 11)}${padl('wasm', 11)}${padl('JS', 11)}${padl('wasm/native', 13)}${padl('JS/wasm', 9)}`,
   );
@@ -634,6 +684,9 @@ function printTable(rows, br, page, budgetRows) {
   lines.push(
     `JS baseline agrees with wasm: exact samples within ${c.exactMaxDiff.toExponential(1)}, mesh_64 counts ${c.jsMeshCounts.join('/')} vs ${c.wasmMeshCounts.join('/')} (vertices/triangles)`,
   );
+}
+
+function pageLines(page, lines) {
   if (page?.error) lines.push(`page: not measured (${page.error})`);
   else if (page) {
     const kb = (b) => `${(b / 1024).toFixed(1)} KiB`;
@@ -667,21 +720,8 @@ function printTable(rows, br, page, budgetRows) {
         lines.push(`        ${fmtMs(f.self_ms).padStart(9)}  ${f.name}`);
     }
   }
-  lines.push('');
-  if (SMOKE)
-    lines.push(
-      'smoke run: tiny sizes and one repetition, so the timings mean nothing and no budget is checked',
-    );
-  else if (budgetRows.length) lines.push('budgets:');
-  for (const b of budgetRows) {
-    const v = Number.isFinite(b.measured)
-      ? b.measured < 10
-        ? b.measured.toFixed(2)
-        : b.measured.toFixed(1)
-      : b.measured;
-    lines.push(`  ${b.met ? 'met   ' : 'MISSED'} ${pad(b.name, 58)} ${padl(v, 8)}  ${b.note}`);
-  }
-  console.log(lines.join('\n'));
+  if (page?.fluid?.summary) lines.push(...fluidLines(page.fluid.summary));
+  else if (page?.fluid?.error) lines.push(`fluid: not measured (${page.fluid.error})`);
 }
 
 function environment() {
@@ -706,13 +746,22 @@ async function main() {
       `the load average is ${env.loadavg_start[0].toFixed(2)} on ${env.cpus} cores: other work competes, timings will be noisy`,
     );
   }
-  const nat = native();
+  const nat = PAGE_ONLY ? { kernels: [] } : native();
   const browser = await launch();
   let br;
   let page;
   try {
     env.chromium = browser.version();
-    br = await browserKernels(browser);
+    br = PAGE_ONLY
+      ? {
+          spec: { kernels: [] },
+          wasm: [],
+          js: [],
+          checks: { exactMaxDiff: 0, jsMeshCounts: [], wasmMeshCounts: [] },
+          worker: null,
+          errors: [],
+        }
+      : await browserKernels(browser);
     try {
       page = flag('--no-page') || ONLY ? null : await pageNumbers(browser);
     } catch (e) {
@@ -743,6 +792,11 @@ async function main() {
   // What a run must produce, whatever the timings: every kernel ran everywhere and gave finite
   // numbers, the baseline did the same work, the page was measured.
   const problems = [];
+  if (PAGE_ONLY) {
+    checkPage(page, problems);
+    finish(problems);
+    return;
+  }
   for (const r of rows) {
     if (!r.finite || !Number.isFinite(r.native_ms) || !Number.isFinite(r.wasm_ms))
       problems.push(`${r.name}: not finite`);
@@ -764,15 +818,26 @@ async function main() {
     problems.push('the JS mesh differs from wasm');
   if (br.errors.length) problems.push(`bench page errors: ${br.errors[0]}`);
   if (br.worker?.error) problems.push(`worker round trip: ${br.worker.error}`);
+  checkPage(page, problems);
+  finish(problems);
+}
+
+function finish(problems) {
+  if (problems.length) {
+    for (const p of problems) log(`FAIL ${p}`);
+    process.exit(1);
+  }
+}
+
+function checkPage(page, problems) {
   if (page?.error) problems.push(`page: ${page.error}`);
   else if (page) {
     const nums = [page.wasm?.gzip, page.transfer?.gzip, page.first_frame_ms, page.playback?.raf_ms_median];
     if (!nums.every(Number.isFinite)) problems.push('page: a number is missing or not finite');
     if (!(page.playback?.frames > 0)) problems.push('page: no animation frame during playback');
-  }
-  if (problems.length) {
-    for (const p of problems) log(`FAIL ${p}`);
-    process.exit(1);
+    if (page.fluid?.error) problems.push(`page: fluid: ${page.fluid.error}`);
+    const errs = page.fluid?.first?.flatMap((f) => f.errors) ?? [];
+    if (errs.length) problems.push(`page: fluid: page errors: ${errs[0]}`);
   }
 }
 

@@ -247,7 +247,15 @@ export function createCompositor(renderer, scene, camera) {
     const w = Math.max(1, Math.round(v.w * scale));
     const h = Math.max(1, Math.round(v.h * scale));
     const rt = rtOf(v, 'fast', { linear: true }, w, h);
-    renderInto(rt, m.full);
+    // Double-sided transparent surfaces in one pass instead of two (back faces, then front
+    // faces): half their triangles, a slightly different blend where a surface overlaps itself.
+    const glass = glassObjects(m.glass).filter((o) => !o.material.forceSinglePass);
+    for (const o of glass) o.material.forceSinglePass = true;
+    try {
+      renderInto(rt, m.full);
+    } finally {
+      for (const o of glass) o.material.forceSinglePass = false;
+    }
     toCanvas(rt, r);
   }
 
@@ -486,7 +494,18 @@ void main() {
     renderer.autoClear = auto;
   }
 
+  /** Compile the quads' shaders (a promise). */
+  function warm() {
+    const group = new THREE.Scene();
+    for (const mat of [copyMat, fillMat, compMat]) {
+      const q = new THREE.Mesh(quad.geometry, mat);
+      group.add(q);
+    }
+    return renderer.compileAsync(group, ortho);
+  }
+
   return {
+    warm,
     resize,
     full,
     fast,

@@ -71,14 +71,14 @@ async function main() {
       if (!resent && session?.valid) session.refresh();
     },
   });
-  // The buffer layouts come from the core; every module reads them.
-  setLayout(await client.layout());
   const events = new EventTarget();
   // Embed mode (?embed=1): views, timeline and legend only; this browser's saved scene untouched.
   const embed = isEmbed();
   if (embed) setStorage(false);
   body.classList.toggle('embed', embed);
 
+  // The 3D objects exist before the first answer: their shaders compile (in parallel, where the
+  // browser can) while the worker loads the wasm module and solves the first scene.
   const views = createViews($('gl'), [$('label-linear'), $('label-velocity')], {
     stacked: embed ? (w, h) => h > w : undefined,
     onRest: () => saveViewSoon(),
@@ -89,6 +89,9 @@ async function main() {
     createArm(views.scene, LAYER_VELOCITY, COLORS.velocity),
   ];
   const overlay = createOverlay(views.scene, $('math'));
+  views.warm();
+  // The buffer layouts come from the core; every module reads them.
+  setLayout(await client.layout());
   const plots = createPlots($('plot-v'), $('plot-ds'), $('plot-err'));
 
   let current = null; // the bundle drawn

@@ -317,6 +317,13 @@ export function createViews(
     shown = { version, mode };
   }
 
+  /** Compile the scene's and the compositor's shaders without waiting for them (the first
+   * frame then need not compile them itself). */
+  function warm() {
+    camera.layers.mask = MASKS[0].full | MASKS[1].full;
+    return Promise.all([renderer.compileAsync(scene, camera), comp.warm()]).catch(() => {});
+  }
+
   /** Both views at full quality, now. */
   function render() {
     draw('full');
@@ -378,6 +385,7 @@ export function createViews(
     update,
     invalidate,
     invalidateFrame,
+    warm,
     stats,
     /** Draw both views now by one path ('full', 'fast', 'composite'): for tools comparing them. */
     drawAs: (mode) => (mode !== 'composite' || comp.ready(version)) && (draw(mode), true),
