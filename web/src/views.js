@@ -20,6 +20,11 @@ const CLEAR = 0x15171c;
 const VIEW_DIR = new THREE.Vector3(0.75, -1.0, 0.62).normalize();
 /** ms without a change after which the views are drawn again at full quality. */
 const REST_MS = 250;
+/** A change this soon after the previous one is part of a burst (a drag): drawn fast. Longer than
+ * REST_MS: on a slow machine a drag's results come seconds apart, each must not pay full quality. */
+const BURST_MS = 1000;
+/** ms without a change before idle frames build the static cache (it competes with a drag). */
+const CACHE_IDLE_MS = 1000;
 /** Fast frames: the resolution scale follows the time between them, within these bounds. */
 const SCALE_MIN = 0.35;
 const FAST_TARGET_MS = 50;
@@ -270,7 +275,7 @@ export function createViews(
     const settled = t - lastChange >= REST_MS;
     if (shown.version !== version) {
       // A burst: the camera moves, or this change came soon after the previous one.
-      const burst = moving || lastChange - prevChange < REST_MS;
+      const burst = moving || lastChange - prevChange < BURST_MS;
       draw(burst ? 'fast' : 'full');
     } else if (frameDirty) {
       if (comp.ready(version)) draw('composite');
@@ -280,7 +285,7 @@ export function createViews(
       }
     } else if (shown.mode !== 'full' && settled && t - lastFrameChange >= REST_MS) {
       draw('full');
-    } else if (shown.mode === 'full' && settled && !comp.ready(version)) {
+    } else if (shown.mode === 'full' && t - lastChange >= CACHE_IDLE_MS && !comp.ready(version)) {
       step();
     }
     frameDirty = false;
