@@ -395,7 +395,6 @@ void main() {
   function movingBox(layersMask, w, h) {
     _test.mask = layersMask;
     let box = null;
-    scene.updateMatrixWorld();
     scene.traverseVisible((o) => {
       if (!o.geometry || !o.layers.test(_test)) return;
       const g = o.geometry;
@@ -445,6 +444,18 @@ void main() {
    * moving objects now and at the previous composite is drawn (the canvas keeps its drawing
    * buffer); after another path drew the view, all of it. */
   function composite(i, m, r) {
+    // The world matrices once for the frame (the boxes below and the two scene renders).
+    scene.updateMatrixWorld();
+    camera.matrixWorldInverse.copy(camera.matrixWorld).invert();
+    scene.matrixWorldAutoUpdate = false;
+    try {
+      compositeView(i, m, r);
+    } finally {
+      scene.matrixWorldAutoUpdate = true;
+    }
+  }
+
+  function compositeView(i, m, r) {
     const v = views[i];
     const M = rtOf(v, 'M', { samples: 4, depth: true });
     const mBox = movingBox(m.moving, v.w, v.h);
