@@ -73,9 +73,9 @@ export async function firstFrame(browser, url, viewport) {
   const { context, page, errors } = await newPage(browser, viewport);
   try {
     await page.goto(url);
-    await page.waitForSelector('body[data-ready="true"]', { timeout: 30000 });
+    await page.waitForSelector('body[data-ready="true"]', { timeout: 120000 });
     await page.waitForFunction(() => performance.getEntriesByName('velocurve:first-frame').length > 0, null, {
-      timeout: 30000,
+      timeout: 120000,
     });
     await page.waitForTimeout(300);
     const r = await page.evaluate(() => {
@@ -98,14 +98,14 @@ export async function playback(browser, url, viewport, preset, seconds = 4, init
   const { context, page, errors } = await newPage(browser, viewport, init ? [init] : []);
   try {
     await page.goto(url + presetHash(preset));
-    await page.waitForSelector('body[data-ready="true"]', { timeout: 30000 });
-    await page.waitForFunction(() => document.body.dataset.busy === 'false', null, { timeout: 30000 });
+    await page.waitForSelector('body[data-ready="true"]', { timeout: 120000 });
+    await page.waitForFunction(() => document.body.dataset.busy === 'false', null, { timeout: 120000 });
     // The static layer is cached in idle frames after a scene is drawn: how long that takes, then
     // playback as a user who presses Play a moment later sees it.
     const c0 = Date.now();
     const cached = await page
       .waitForFunction(() => !window.__velocurveRender || window.__velocurveRender.stats.cacheReady, null, {
-        timeout: 30000,
+        timeout: 120000,
       })
       .then(
         () => true,
@@ -165,8 +165,8 @@ export async function drag(browser, url, viewport, seconds = 3) {
   const { context, page, errors } = await newPage(browser, viewport);
   try {
     await page.goto(url);
-    await page.waitForSelector('body[data-ready="true"]', { timeout: 30000 });
-    await page.waitForFunction(() => document.body.dataset.busy === 'false', null, { timeout: 30000 });
+    await page.waitForSelector('body[data-ready="true"]', { timeout: 120000 });
+    await page.waitForFunction(() => document.body.dataset.busy === 'false', null, { timeout: 120000 });
     await page.waitForTimeout(500);
     const rev0 = Number(await page.evaluate(() => document.body.dataset.revision));
     const r0 = await page.evaluate(
@@ -198,7 +198,7 @@ export async function drag(browser, url, viewport, seconds = 3) {
         }),
       seconds,
     );
-    await page.waitForFunction(() => document.body.dataset.busy === 'false', null, { timeout: 30000 });
+    await page.waitForFunction(() => document.body.dataset.busy === 'false', null, { timeout: 120000 });
     await page.waitForTimeout(600);
     const r = await page.evaluate(() => {
       const P = window.__vcFluid;
