@@ -33,6 +33,8 @@ export function presetHash(name) {
  * shown and the bundle revision drawn at its end, when recording. */
 function fluidProbe() {
   const P = (window.__vcFluid = { recording: false, frames: [], firstRaf: null });
+  // main.js records its per-frame measures ('velocurve:frame') only under a benchmark's probe.
+  window.__vcProbe ??= {};
   const raf = window.requestAnimationFrame.bind(window);
   window.requestAnimationFrame = (cb) =>
     raf((t) => {

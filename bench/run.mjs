@@ -10,6 +10,7 @@
 //                                 repository root, e.g. target/pkg-simd) instead of web/pkg
 //   --no-page                     skip the page numbers (steps 4 and 5)
 //   --page-only                   only the page numbers (steps 4 and 5: no cargo, no kernels)
+//   --no-heavy                    skip the heaviest scene (bench/heavy.mjs: fps 1000 × 100 s)
 //   --kernel a,b                  only these kernels (for experiments; implies --no-page)
 //
 // 1. native: the release bench binary (rust/cli/examples/bench.rs) on the kernels of
@@ -23,6 +24,8 @@
 //    frame, playback of the arm preset and of Viviani (rAF rate, distinct frames shown, main
 //    thread per frame), a slider drag on the default scene (redraws per second, final state),
 //    the WebGL renderer (SwiftShader here: no GPU) and the rAF rate of an empty canvas (floor).
+// 6. the heaviest scene (bench/heavy.mjs: sphere ∩ plane at 1000 fps × 100 s) in a browser of its
+//    own; not in --smoke, skipped by --no-heavy.
 import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -31,6 +34,7 @@ import zlib from 'node:zlib';
 import { fileURLToPath } from 'node:url';
 import { launch, startServer } from '../tests/e2e/harness.mjs';
 import { pageFluid, fluidBudgets, fluidLines, FLUID_BUDGETS } from './fluid.mjs';
+import { measureHeavy } from './heavy.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const argv = process.argv.slice(2);
@@ -712,6 +716,16 @@ function pageLines(page, lines) {
         (pb.page_measures_ms_median !== null ? `; page measures ${fmtMs(pb.page_measures_ms_median)}` : '') +
         `; ${pb.long_tasks} long tasks`,
     );
+    const h = page.heavy;
+    if (h && !h.error)
+      lines.push(
+        `page: ${h.scene} at ${h.viewport}: ${h.count} frames computed and drawn in ${fmtMs(h.computeMs)}, ` +
+          `long tasks ${h.longTasksComputeMs.join(', ') || 'none'} ms while computing, ` +
+          `${h.longTasksPlayMs.join(', ') || 'none'} ms while playing; Play answers in ${fmtMs(h.playClickMs)}; ` +
+          `${h.shownPerSecond.toFixed(1)} frames shown per s, ${h.sceneSecondsPerSecond.toFixed(3)} scene s per s; ` +
+          `renderer process ${h.rssMaxMiB.renderer} MiB (JS heap ${h.jsHeapMiB}, wasm ${h.wasmMiB}), GPU process ${h.rssMaxMiB['gpu-process']} MiB`,
+      );
+    else if (h) lines.push(`page: heavy scene: ${h.error}`);
     if (page.profile?.top) {
       lines.push(
         `page: main-thread CPU profile during playback (${page.profile.build}): ${fmtMs(page.profile.busy_ms)} busy in ${fmtMs(page.profile.window_ms)}; most self time:`,
@@ -767,6 +781,15 @@ async function main() {
     } catch (e) {
       page = { error: e.message.split('\n')[0] };
       log(`page: ${page.error}`);
+    }
+    // The heaviest scene the file format accepts (issue 15), in a browser of its own.
+    if (page && !page.error && !SMOKE && !flag('--no-heavy')) {
+      try {
+        page.heavy = await measureHeavy({ dist: buildPage().dir });
+      } catch (e) {
+        page.heavy = { error: e.message.split('\n')[0] };
+        log(`heavy scene: ${page.heavy.error}`);
+      }
     }
   } finally {
     await browser.close();

@@ -303,10 +303,21 @@ async function run(
     async reload({ fast = false, link = null, url: to = null } = {}) {
       if (!fast) {
         await settle('the edits before a reload');
-        await page.waitForTimeout(400); // the view is saved 250 ms after the camera stops
+        // The camera at rest: OrbitControls' damping decays per frame, so a slow software frame
+        // rate keeps it moving for seconds after a drag (a reload then raced the last save:
+        // seed 2). Then the view is saved 250 ms later.
+        const camera = () => page.evaluate(() => JSON.stringify(window.__velocurve.summary.view.camera));
+        for (let last = await camera(), i = 0; i < 60; i++) {
+          await page.waitForTimeout(500);
+          const now = await camera();
+          if (now === last) break;
+          last = now;
+        }
+        await page.waitForTimeout(400);
       }
       const before = await summary();
       const fields = await fieldValues();
+      const errorsBefore = await fieldErrors();
       const stored = await page.evaluate(() => JSON.parse(localStorage.getItem('velocurve:v1') ?? '{}'));
       if (to) await page.goto(to);
       await page.reload();
@@ -320,7 +331,10 @@ async function run(
       try {
         if (!fast) {
           assert.deepEqual(after.scene, before.scene, 'the valid scene');
-          assert.deepEqual(after.error, before.error, 'the errors');
+          // A message about a refused file is the page's, not the draft's: a reload shows the
+          // draft's errors only.
+          if (before.pageMessage) assert.deepEqual(await fieldErrors(), errorsBefore, 'the field errors');
+          else assert.deepEqual(after.error, before.error, 'the errors');
           if (!before.playing) assert.equal(after.view.frame, before.view.frame, 'the frame');
           // The camera comes back as the page saved it (saved 250 ms after it comes to rest).
           const cam = (v) => [...(v?.camera?.p ?? []), ...(v?.camera?.t ?? [])];
@@ -352,7 +366,7 @@ async function run(
         }
         fail(
           'reload',
-          `${fast ? 'a reload during an edit' : link ? `a ${link} share link` : 'a reload'} changed ${e.message}${why}`,
+          `${fast ? 'a reload during an edit' : link ? `a ${link} share link` : 'a reload'} changed ${e.message}${why}${after.notice ? ` (the page's notice: ${after.notice})` : ''}`,
         );
       }
       await checkTyped(ctx, 'after a reload');

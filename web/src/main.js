@@ -28,6 +28,8 @@ import { PAGE_METHOD } from './panel.js';
 import { applyArcTable } from './arcTable.js';
 import { isEmbed } from './embed.js';
 import { wireTeaching } from './teaching.js';
+import { createProgress } from './progress.js';
+import { countUnreached, unreachedMask, records } from './records.js';
 
 const $ = (id) => document.getElementById(id);
 const body = document.body;
@@ -47,8 +49,17 @@ const display = {
 
 async function main() {
   let session = null; // created below; the worker may die before
+  // Cancel (after 200 ms of computing): stop the worker, keep the scene drawn and its draft.
+  const progress = createProgress($('busy'), {
+    onCancel() {
+      if (!client.cancel()) return;
+      session?.revert();
+      notice('Cancelled: the scene shown is the last one computed.');
+    },
+  });
   const client = createClient({
     onBusy(b) {
+      progress(b);
       // The drawing of an answer runs after this callback: report idle once it is done.
       if (b) body.dataset.busy = 'true';
       else setTimeout(() => (body.dataset.busy = String(client.busy)), 0);
@@ -333,7 +344,9 @@ async function main() {
     let out = 0;
     for (const p of [b.velocity.positions, b.linear.positions]) {
       for (let i = 0; i + 2 < p.length; i += 3) {
-        const [x, y, z] = [p[i], p[i + 1], p[i + 2]];
+        const x = p[i];
+        const y = p[i + 1];
+        const z = p[i + 2];
         if (x < x0 - eps || x > x1 + eps || y < y0 - eps || y > y1 + eps || z < z0 - eps || z > z1 + eps)
           out++;
       }
@@ -345,22 +358,6 @@ async function main() {
         ? 'The curve leaves the box: the automatic box stopped at its size limit.'
         : '';
     el.hidden = !el.textContent;
-  }
-
-  function countUnreached(arm) {
-    if (!arm) return 0;
-    let n = 0;
-    const A = layout.arm;
-    for (let i = A.Reached; i < arm.length; i += A.Stride) if (arm[i] < 0.5) n++;
-    return n;
-  }
-
-  function unreachedMask(arm, count) {
-    if (!arm) return null;
-    const m = new Uint8Array(count);
-    const A = layout.arm;
-    for (let i = 0; i < count; i++) m[i] = arm[i * A.Stride + A.Reached] < 0.5 ? 1 : 0;
-    return m;
   }
 
   function placeMarkers(b) {
@@ -382,7 +379,11 @@ async function main() {
 
   /** Fit the camera to what matters: the curve inside the bounds, the samples, the arm. */
   function frameCamera(b) {
-    const arrays = [...(b.components ?? []), b.velocity.positions, b.linear.positions];
+    const arrays = [
+      ...(b.components ?? []),
+      records(b.velocity.positions, 3, 3),
+      records(b.linear.positions, 3, 3),
+    ];
     const size = (list) => {
       const box = new THREE.Box3();
       const v = new THREE.Vector3();
@@ -395,7 +396,7 @@ async function main() {
     if (arm) {
       // The joints' xyz of every frame (the fields before Reached).
       const A = layout.arm;
-      const withArm = [...arrays, arm.filter((_, i) => i % A.Stride < A.Reached)];
+      const withArm = [...arrays, records(arm, A.Stride, A.Reached)];
       if (size(withArm) <= 1.6 * size(arrays)) arrays.splice(0, arrays.length, ...withArm);
     }
     if (!views.fitPoints(arrays)) {
@@ -555,6 +556,12 @@ async function main() {
       saved.draftBase === sceneText(valid) &&
       sceneText(saved.draft) !== sceneText(valid)
     ) {
+      // With the locks it was typed with: a typed (locked) arm keeps its own errors instead of
+      // following a curve edit that failed (found by the soak, seed 4).
+      if (view?.locks) {
+        session.locks.bounds = Boolean(view.locks.bounds);
+        session.locks.arm = Boolean(view.locks.arm);
+      }
       await session.load(saved.draft, { revert: true, keepLocks: true });
     }
     if (view) applyView(view);
@@ -563,20 +570,23 @@ async function main() {
       writeHash(session.valid, v);
       saveView(v);
     }
-    // Performance marks read by the benchmark (bench/run.mjs, bench/fluid.mjs): the first rendered
-    // frame, and the main-thread time of every animation frame; the frames each render path drew.
-    // The render paths' counters and a way to draw by one path (bench/fluid.mjs, bench/screens.mjs).
+    // Performance marks read by the benchmark (bench/page.mjs, bench/fluid.mjs): the first rendered
+    // frame, and the main-thread time of every animation frame — the per-frame measures only when
+    // the benchmark's probe is installed (window.__vcProbe, before the page's scripts): otherwise a
+    // long session would keep one entry per frame for ever. The render paths' counters and a way
+    // to draw by one path (bench/fluid.mjs, bench/screens.mjs).
     window.__velocurveRender = {
       stats: views.stats,
       drawAs: views.drawAs,
       setFrame: (n) => timeline.setFrame(n),
     };
     let first = true;
+    const measured = Boolean(window.__vcProbe);
     views.renderer.setAnimationLoop((now) => {
       const t0 = performance.now();
       timeline.tick(now);
       views.update();
-      performance.measure('velocurve:frame', { start: t0, end: performance.now() });
+      if (measured) performance.measure('velocurve:frame', { start: t0, end: performance.now() });
       if (first) {
         first = false;
         performance.mark('velocurve:first-frame');

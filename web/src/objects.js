@@ -39,11 +39,41 @@ const LIGHT = {
 /** Curve lines kept ready: the core traces at most 64 components (trace::MAX_COMPONENTS). */
 const MAX_COMPONENTS = 64;
 const MAX_SINGULAR = 64;
-/** Most sample markers drawn per sequence (and ghosts): a longer sequence shows every k-th
- * sample, plus the current one. At that density the markers overlap anyway; drawing all of
- * them (100,000 frames: 200,000 spheres, 300,000 with the ghosts of a Taylor method) made one
- * frame of software WebGL take over a minute, found by the soak (tests/soak). */
+/** Sequences up to this many samples draw a marker for every sample. */
+const ALL_MARKERS = 1000;
+/** Most sample markers drawn per sequence (and ghosts). */
 export const MAX_MARKERS = 4000;
+
+/** The samples of `xyz` (flat triples) that get a marker: all of them for up to ALL_MARKERS;
+ * beyond, a sample is skipped while it lies closer than `gap` to the last one kept (unless its
+ * `flag` differs, e.g. an unreached target) — spheres of radius 2·gap that close overlap into the
+ * same tube on screen — and if that still leaves more than MAX_MARKERS, the gap is widened.
+ * Found by the soak and measured (bench/heavy.mjs): 100,001 samples drew 4000 spheres per view,
+ * 1.3 million triangles that kept software WebGL busy for seconds per frame. */
+export function markerSamples(xyz, gap, flag = null) {
+  const all = xyz.length / 3;
+  if (all <= ALL_MARKERS) return null; // every sample
+  let kept = [];
+  // Each pass with a wider gap (at most a few: the count falls about as the gap grows).
+  for (let pass = 0, g = gap; pass < 4; pass++, g *= (1.1 * kept.length) / MAX_MARKERS) {
+    kept = [0];
+    let last = 0;
+    const g2 = g * g;
+    for (let i = 1; i < all; i++) {
+      const dx = xyz[3 * i] - xyz[3 * last];
+      const dy = xyz[3 * i + 1] - xyz[3 * last + 1];
+      const dz = xyz[3 * i + 2] - xyz[3 * last + 2];
+      if (dx * dx + dy * dy + dz * dz >= g2 || i === all - 1 || (flag && flag[i] !== flag[last])) {
+        kept.push(i);
+        last = i;
+      }
+    }
+    if (kept.length <= MAX_MARKERS) return Int32Array.from(kept);
+  }
+  // Flags changing everywhere: every k-th.
+  const k = Math.ceil(kept.length / MAX_MARKERS);
+  return Int32Array.from(kept.filter((_, j) => j % k === 0 || j === kept.length - 1));
+}
 
 function surfaceMaterial(color) {
   return new THREE.MeshLambertMaterial({
@@ -142,7 +172,9 @@ export function createObjects(scene) {
   ]) {
     markers[name] = markerMesh(markerGeo, markerMat, 256, layer);
     scene.add(markers[name]);
-    seq[name] = { xyz: new Float64Array(0), unreached: null, current: -1, k: 1, shown: 0 };
+    // kept: the samples with a marker (null: all). The current sample is not an instance: it is
+    // the mesh `currents[name]`, on the view's moving layer.
+    seq[name] = { xyz: new Float64Array(0), unreached: null, current: -1, kept: null };
     const cur = new THREE.Mesh(markerGeo, new THREE.MeshLambertMaterial());
     cur.layers.set(movingLayer(layer));
     cur.visible = false;
@@ -163,12 +195,11 @@ export function createObjects(scene) {
   ghosts.count = 0;
   scene.add(ghosts);
 
-  /** Ghost markers at `xyz` (the exact samples; every k-th beyond MAX_MARKERS), or none when
+  /** Ghost markers at `xyz` (the exact samples; thinned as markerSamples says), or none when
    * `xyz` is null. */
   function setGhosts(xyz, r) {
-    const all = xyz ? xyz.length / 3 : 0;
-    const k = Math.max(1, Math.ceil(all / MAX_MARKERS));
-    const n = Math.ceil(all / k);
+    const kept = xyz ? markerSamples(xyz, 0.5 * r) : null;
+    const n = kept ? kept.length : xyz ? xyz.length / 3 : 0;
     if (ghosts.instanceMatrix.count < n) {
       const bigger = markerMesh(ghosts.geometry, ghostMat, Math.max(n, 2 * ghosts.instanceMatrix.count), 0);
       bigger.layers.mask = ghosts.layers.mask;
@@ -178,7 +209,7 @@ export function createObjects(scene) {
       ghosts = bigger;
     }
     for (let i = 0; i < n; i++) {
-      const j = 3 * i * k;
+      const j = 3 * (kept ? kept[i] : i);
       m4.makeScale(r, r, r).setPosition(xyz[j], xyz[j + 1], xyz[j + 2]);
       ghosts.setMatrixAt(i, m4);
     }
@@ -225,20 +256,33 @@ export function createObjects(scene) {
   }
 
   const m4 = new THREE.Matrix4();
-  const color = new THREE.Color();
+  // One Color per hex value: THREE.Color.setHex converts from sRGB each time (measurable over
+  // thousands of markers).
+  const colors = new Map();
+  const colorOf = (hex) => colors.get(hex) ?? colors.set(hex, new THREE.Color(hex)).get(hex);
 
-  /** Draw sample `i` of sequence `name` in instance `slot` (sample i·k is instance i). */
-  function placeMarker(name, i, slot = i / seq[name].k) {
+  /** Draw sample `i` of sequence `name` in instance `slot`. */
+  function placeMarker(name, i, slot) {
     const s = seq[name];
     const p = s.xyz;
     m4.makeScale(radius, radius, radius).setPosition(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
     const mesh = markers[name];
     mesh.setMatrixAt(slot, m4);
     const hex = s.unreached && s.unreached[i] ? COLORS.unreached : COLORS[name];
-    mesh.setColorAt(slot, color.setHex(hex));
+    mesh.setColorAt(slot, colorOf(hex));
   }
 
-  /** The current sample's own marker (1.7 × larger: it hides the sample's marker). */
+  /** Place every instance of sequence `name`: one per kept sample (all without thinning). */
+  function placeMarkers(name) {
+    const s = seq[name];
+    if (s.kept) s.kept.forEach((i, j) => placeMarker(name, i, j));
+    else for (let i = 0; i < s.xyz.length / 3; i++) placeMarker(name, i, i);
+    markers[name].count = s.kept ? s.kept.length : s.xyz.length / 3;
+    markers[name].instanceMatrix.needsUpdate = true;
+    if (markers[name].instanceColor) markers[name].instanceColor.needsUpdate = true;
+  }
+
+  /** The current sample's own marker (1.7 × larger: it hides the sample's marker, if it has one). */
   function placeCurrent(name) {
     const s = seq[name];
     const cur = currents[name];
@@ -248,17 +292,17 @@ export function createObjects(scene) {
     const p = s.xyz;
     cur.position.set(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
     cur.scale.setScalar(radius * 1.7);
-    cur.material.color.setHex(s.unreached && s.unreached[i] ? COLORS.unreached : COLORS.current);
+    cur.material.color.copy(colorOf(s.unreached && s.unreached[i] ? COLORS.unreached : COLORS.current));
   }
 
-  /** Place one marker per sample of sequence `name` (xyz Float64Array). `unreached`
-   * (Uint8Array or null) marks the frames whose target the arm cannot reach. */
+  /** Place the markers of sequence `name` (xyz Float64Array; thinned for long sequences, see
+   * markerSamples). `unreached` (Uint8Array or null) marks the frames whose target the arm
+   * cannot reach. */
   function setMarkers(name, xyz, r, unreached = null) {
     radius = r;
     const all = xyz.length / 3;
-    const k = Math.max(1, Math.ceil(all / MAX_MARKERS));
-    const shown = Math.ceil(all / k);
-    const n = shown;
+    const kept = markerSamples(xyz, 0.5 * r, unreached);
+    const n = kept ? kept.length : all;
     let mesh = markers[name];
     if (mesh.instanceMatrix.count < n) {
       const bigger = markerMesh(markerGeo, markerMat, Math.max(n, 2 * mesh.instanceMatrix.count), 0);
@@ -272,13 +316,9 @@ export function createObjects(scene) {
     const s = seq[name];
     s.xyz = xyz;
     s.unreached = unreached;
-    s.k = k;
-    s.shown = shown;
+    s.kept = kept;
     if (s.current >= all) s.current = -1;
-    for (let i = 0; i < shown; i++) placeMarker(name, i * k);
-    mesh.count = shown;
-    mesh.instanceMatrix.needsUpdate = true;
-    mesh.instanceColor.needsUpdate = true;
+    placeMarkers(name);
     placeCurrent(name);
   }
 
@@ -340,10 +380,7 @@ export function createObjects(scene) {
     singular.material.color.setHex(p.singular);
     ghostMat.color.setHex(p.ghost);
     for (const name of ['linear', 'velocity']) {
-      const s = seq[name];
-      for (let i = 0; i < s.shown; i++) placeMarker(name, i * s.k);
-      markers[name].instanceMatrix.needsUpdate = true;
-      if (markers[name].instanceColor) markers[name].instanceColor.needsUpdate = true;
+      placeMarkers(name);
       placeCurrent(name);
     }
   }

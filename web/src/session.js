@@ -24,8 +24,10 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
   let revision = 0;
   let fieldErrors = new Map(); // field key → message
   let general = ''; // the error that belongs to no one field
+  let pageMessage = false; // general is the page's own message (session.fail), not the draft's
   const locks = { bounds: false, arm: false };
   let lastRevert = false; // how the draft was last sent (an edit, or a whole scene)
+  let drawnState = null; // {draft, fieldErrors, general, locks} of the scene drawn, for revert()
 
   function render() {
     try {
@@ -54,7 +56,7 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
   /** Send the draft; draw the answer unless a newer edit superseded it. With `revert`, a bad
    * field is shown at its input and the rest computed with its last valid value.
    * Resolves the client's answer ({bundle} | {error, field} | {stale}). */
-  async function submit({ reframe = false, revert = false, refresh = false } = {}) {
+  async function submit({ reframe = false, revert = false, refresh = false, whole = null } = {}) {
     lastRevert = revert;
     const user = draft;
     let sent = draft;
@@ -62,7 +64,7 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
     let res;
     for (let i = 0; ; i++) {
       res = await client.compute(sceneText(sent), () => drawn);
-      if (res.stale) return res;
+      if (res.stale || res.cancelled) return res;
       if (res.error === undefined) break;
       const key = revert && valid && i < MAX_REVERTS ? fieldKey(res.field) : null;
       if (key === null || errors.has(key)) break;
@@ -75,10 +77,25 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
       }
     }
     revision++;
+    if (!refresh) pageMessage = false;
     // A refresh (the same draft on a new worker) keeps the messages shown, also one of the page
     // itself (an unreadable file), found by the soak: a refresh must change nothing.
     const shown = refresh ? { fieldErrors, general } : null;
-    if (res.error !== undefined) {
+    if (res.error !== undefined && whole) {
+      // A whole scene (a file, a link, an embedding page) refused as a whole: the form goes back
+      // to what it showed, with the message; it is about that scene, not the draft, so nothing
+      // is saved and a reload does not bring it back (found by the soak, seed 2: a refused
+      // import was saved as the draft and a reload then took it field by field).
+      draft = whole.draft;
+      Object.assign(locks, whole.locks);
+      lastRevert = true;
+      fieldErrors = whole.fieldErrors;
+      general = res.error;
+      pageMessage = true;
+      showFieldErrors(fieldErrors, general, alertEl);
+      if (draft) render();
+      onError(res);
+    } else if (res.error !== undefined) {
       // Nothing to compute: the last valid scene stays drawn, the draft keeps what was typed.
       fieldErrors = revert ? errors : new Map();
       const key = fieldKey(res.field);
@@ -95,12 +112,20 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
       showFieldErrors(fieldErrors, general, alertEl);
       text = sceneText(sent);
       valid = res.bundle.scene;
+      // An automatic box or arm stays automatic (the core writes "auto" for the box, the arm it
+      // placed for the arm): in the draft, in storage and in share links, so that a reload or a
+      // link keeps Arm → Auto ticked (found by the soak, seed 3).
+      if (sent.arm === 'auto') valid = { ...valid, arm: 'auto' };
       // The draft: the valid scene as the core normalised it, with the bad fields as typed.
       let d = structuredClone(valid);
       for (const key of errors.keys()) d = withAt(d, key, getAt(user, key));
-      // An automatic box or arm stays automatic in the draft (the core writes "auto" for the box).
-      if (sent.arm === 'auto') d.arm = 'auto';
       draft = d;
+      drawnState = {
+        draft: structuredClone(d),
+        fieldErrors: new Map(fieldErrors),
+        general,
+        locks: { ...locks },
+      };
       render();
       saveValid(valid);
       if (errors.size) saveDraft(draft, valid);
@@ -113,10 +138,12 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
   /** Replace the draft with a whole scene (preset, import, share link, start-up). A draft saved
    * from editing is loaded with `revert`, so that its bad fields show where they were typed. */
   function load(scene, { reframe = false, revert = false, keepLocks = false } = {}) {
+    // Without `revert` the scene is taken or refused as a whole (see submit).
+    const whole = revert ? null : { draft, locks: { ...locks }, fieldErrors };
     draft = scene;
     if (!keepLocks) locks.bounds = locks.arm = false;
     render();
-    return submit({ reframe, revert });
+    return submit({ reframe, revert, whole });
   }
 
   return {
@@ -139,10 +166,30 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
     refresh() {
       return draft ? submit({ revert: lastRevert, refresh: true }) : Promise.resolve({ stale: true });
     },
-    /** A message of the page itself (an unreadable file): shown as the general error. */
+    /** Back to the scene drawn (after a Cancel): its draft, messages and locks, in the form and
+     * in storage. Nothing is computed: the drawn scene is still the page's. */
+    revert() {
+      if (!drawnState) return;
+      draft = structuredClone(drawnState.draft);
+      fieldErrors = new Map(drawnState.fieldErrors);
+      general = drawnState.general;
+      pageMessage = false;
+      Object.assign(locks, drawnState.locks);
+      showFieldErrors(fieldErrors, general, alertEl);
+      render();
+      saveValid(valid);
+      if (fieldErrors.size) saveDraft(draft, valid);
+    },
+    /** A message of the page itself (an unreadable file): shown as the general error until the
+     * next compute. It is about the file, not the draft: a reload does not bring it back. */
     fail(message) {
       general = message;
+      pageMessage = true;
       showFieldErrors(fieldErrors, general, alertEl);
+    },
+    /** Whether the general error shown is the page's own (see fail). */
+    get pageMessage() {
+      return pageMessage;
     },
   };
 }

@@ -90,13 +90,21 @@ export function createViews(
     { x: 0, y: 0, w: 1, h: 1 },
   ];
 
+  // The drawing buffer's size: resized only when it changes (setting a canvas's width, even to
+  // the same value, reallocates its buffer and waits for the GPU process). Not a measured
+  // speed-up: the profile that pointed here (bench/heavy.mjs --profile) charged setSize with the
+  // time the main thread waited for software WebGL to finish earlier frames.
+  let size = null;
   function layout() {
     const w = canvas.clientWidth;
     const h = canvas.clientHeight;
-    const pr = Math.min(window.devicePixelRatio || 1, 2);
-    renderer.setPixelRatio(pr);
-    renderer.setSize(w, h, false);
-    stats.pixelRatio = pr;
+    const ratio = Math.min(window.devicePixelRatio || 1, 2);
+    if (!size || size.w !== w || size.h !== h || size.ratio !== ratio) {
+      renderer.setPixelRatio(ratio);
+      renderer.setSize(w, h, false);
+      size = { w, h, ratio };
+    }
+    stats.pixelRatio = ratio;
     const stacked = stackedWhen(w, h);
     if (stacked) {
       rects[0] = { x: 0, y: 0, w, h: Math.floor(h / 2) };
@@ -111,7 +119,7 @@ export function createViews(
       el.style.left = `${rects[i].x + 8}px`;
       el.style.top = `${rects[i].y + 8}px`;
     });
-    comp.resize(rects.map((r) => [Math.round(r.w * pr), Math.round(r.h * pr)]));
+    comp.resize(rects.map((r) => [Math.round(r.w * ratio), Math.round(r.h * ratio)]));
     if (refit) {
       refit();
       onRest();
@@ -360,6 +368,7 @@ export function createViews(
     comp.clearColor = clear;
     const keep = refit;
     refit = null; // the camera stays where it is
+    size = null; // the buffer was resized for the snapshot
     layout();
     refit = keep;
     render();
