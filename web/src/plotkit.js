@@ -1,6 +1,7 @@
-// Small 2D-canvas helpers shared by the speed editor and the plots: a HiDPI canvas with a
-// cached static layer, nice axis ticks, axes with labels, and value↔pixel mapping. PLOT_COLORS
-// is the theme's (theme.js sets it); figures.js writes the same plots as SVG with ticks/frameOf.
+// Small 2D-canvas helpers shared by the speed editor and the plots: a HiDPI canvas with its
+// cursor lines as elements over it, nice axis ticks, axes with labels, and value↔pixel mapping.
+// PLOT_COLORS is the theme's (theme.js sets it); figures.js writes the same plots as SVG with
+// ticks/frameOf.
 
 export const PLOT_COLORS = {
   grid: 'rgba(255,255,255,0.08)',
@@ -14,42 +15,62 @@ export const PLOT_COLORS = {
   backing: 'rgba(21, 23, 28, 0.85)',
 };
 
-/** A canvas sized to its CSS box times devicePixelRatio, plus an offscreen layer for the
- * parts that change only with the data. `draw(ctx, w, h)` paints the static layer. */
+/** A canvas sized to its CSS box times devicePixelRatio. `draw(ctx, w, h)` paints what changes
+ * only with the data; `overlay(place, w, h)` the cursor lines (drawCursor), which are elements
+ * over the canvas rather than pixels in it: moving them redraws nothing. (Copying each plot's
+ * static layer back to its canvas on every frame of playback cost software-rendered Chromium a
+ * large part of the frame: five canvases; README, Performance, "Fluid without a GPU".) */
 export function createLayeredCanvas(canvas, draw) {
-  const layer = document.createElement('canvas');
   const ctx = canvas.getContext('2d');
-  const lctx = layer.getContext('2d');
+  const host = canvas.parentElement;
+  host.classList.add('plot-host');
   let w = 1;
   let h = 1;
   let dpr = 1;
+  let at = { x: 0, y: 0 }; // the canvas's offset in its host, read when its size or data change
   function resize() {
     dpr = Math.min(window.devicePixelRatio || 1, 2);
     w = Math.max(canvas.clientWidth, 1);
     h = Math.max(canvas.clientHeight, 1);
-    for (const c of [canvas, layer]) {
-      c.width = Math.round(w * dpr);
-      c.height = Math.round(h * dpr);
-    }
+    canvas.width = Math.round(w * dpr);
+    canvas.height = Math.round(h * dpr);
     redraw();
   }
-  /** Repaint the static layer (call when the data changes), then the canvas. */
+  /** Repaint the canvas (call when the data changes), then the cursors. */
   function redraw() {
-    lctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    lctx.clearRect(0, 0, w, h);
-    draw(lctx, w, h);
+    at = { x: canvas.offsetLeft, y: canvas.offsetTop };
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    ctx.clearRect(0, 0, w, h);
+    draw(ctx, w, h);
     present();
   }
   let overlay = null;
-  /** Copy the static layer to the canvas and paint the dynamic overlay on top. */
+  const cursors = [];
+  let used = 0;
+  const place = {
+    /** A vertical cursor line at x (in f's units) across f's plot rectangle. */
+    line(f, x) {
+      let el = cursors[used];
+      if (!el) {
+        el = document.createElement('div');
+        el.className = 'plot-cursor';
+        el.setAttribute('aria-hidden', 'true');
+        host.append(el);
+        cursors.push(el);
+      }
+      used++;
+      const px = Math.round(f.px(x));
+      el.style.transform = `translate(${at.x + px}px, ${at.y + f.rect.y}px)`;
+      el.style.height = `${f.rect.h}px`;
+      el.style.background = PLOT_COLORS.cursor;
+      el.hidden = !(px >= f.rect.x - 1 && px <= f.rect.x + f.rect.w + 1);
+    },
+  };
+  /** Place the cursors where the overlay says (the canvas is not touched). */
   function present() {
-    ctx.setTransform(1, 0, 0, 1, 0, 0);
-    ctx.clearRect(0, 0, canvas.width, canvas.height);
-    ctx.drawImage(layer, 0, 0);
-    if (overlay) {
-      ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-      overlay(ctx, w, h);
-    }
+    used = 0;
+    if (overlay) overlay(place, w, h);
+    for (let i = used; i < cursors.length; i++) cursors[i].hidden = true;
   }
   new ResizeObserver(resize).observe(canvas);
   resize();
@@ -206,6 +227,10 @@ export function strokeSeries(ctx, f, data, stride, xi, yi, color, width = 1.5) {
 
 /** A vertical cursor line at data x. */
 export function drawCursor(ctx, f, x) {
+  if (ctx.line) {
+    ctx.line(f, x); // an overlay's placer (createLayeredCanvas)
+    return;
+  }
   const px = Math.round(f.px(x)) + 0.5;
   ctx.strokeStyle = PLOT_COLORS.cursor;
   ctx.lineWidth = 1;
