@@ -333,6 +333,7 @@ async function main() {
         views.invalidate();
         timeline.setTiming(b.count, s.fps, s.duration);
         timeline.showTiming(session.draft.fps, session.draft.duration);
+        drawing = false; // onFrame waits while a bundle is drawn: this is the stage that shows it
         onFrame(timeline.frame);
         // The share link and the saved view follow every drawn scene at once (a reload right
         // after an edit keeps it).
