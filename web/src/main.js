@@ -82,14 +82,14 @@ async function main() {
       if (!resent && session?.valid) session.refresh();
     },
   });
-  // The buffer layouts come from the core; every module reads them.
-  setLayout(await client.layout());
   const events = new EventTarget();
   // Embed mode (?embed=1): views, timeline and legend only; this browser's saved scene untouched.
   const embed = isEmbed();
   if (embed) setStorage(false);
   body.classList.toggle('embed', embed);
 
+  // The 3D objects exist before the first answer: their shaders compile (in parallel, where the
+  // browser can) while the worker loads the wasm module and solves the first scene.
   const views = createViews($('gl'), [$('label-linear'), $('label-velocity')], {
     stacked: embed ? (w, h) => h > w : undefined,
     onRest: () => saveViewSoon(),
@@ -100,6 +100,9 @@ async function main() {
     createArm(views.scene, LAYER_VELOCITY, COLORS.velocity),
   ];
   const overlay = createOverlay(views.scene, $('math'));
+  views.warm();
+  // The buffer layouts come from the core; every module reads them.
+  setLayout(await client.layout());
   const plots = createPlots($('plot-v'), $('plot-ds'), $('plot-err'));
 
   let current = null; // the bundle drawn
@@ -160,7 +163,7 @@ async function main() {
   function onFrame(n) {
     // Half-way through drawing a bundle the frame waits: the last stage shows it (see draw).
     if (drawing) return;
-    views.invalidate();
+    views.invalidateFrame();
     objects.setCurrent(n);
     arms[0].show(n);
     arms[1].show(n);
@@ -325,6 +328,9 @@ async function main() {
         lastBounds = boundsKey;
       },
       () => {
+        // The stages after the first changed the static scene too (markers, arms, points): a
+        // static layer cached in between (views.js, after a second without change) is stale.
+        views.invalidate();
         timeline.setTiming(b.count, s.fps, s.duration);
         timeline.showTiming(session.draft.fps, session.draft.duration);
         drawing = false; // onFrame waits while a bundle is drawn: this is the stage that shows it
@@ -622,10 +628,16 @@ async function main() {
       writeHash(session.valid, v);
       saveView(v);
     }
-    // Performance marks read by the benchmark (bench/page.mjs): the first rendered frame, and the
-    // main-thread time of every animation frame.
-    // The per-frame measures only when the benchmark's probe is installed (bench/run.mjs, before
-    // the page's scripts): otherwise a long session would keep one entry per frame for ever.
+    // Performance marks read by the benchmark (bench/page.mjs, bench/fluid.mjs): the first rendered
+    // frame, and the main-thread time of every animation frame — the per-frame measures only when
+    // the benchmark's probe is installed (window.__vcProbe, before the page's scripts): otherwise a
+    // long session would keep one entry per frame for ever. The render paths' counters and a way
+    // to draw by one path (bench/fluid.mjs, bench/screens.mjs).
+    window.__velocurveRender = {
+      stats: views.stats,
+      drawAs: views.drawAs,
+      setFrame: (n) => timeline.setFrame(n),
+    };
     let first = true;
     const measured = Boolean(window.__vcProbe);
     views.renderer.setAnimationLoop((now) => {

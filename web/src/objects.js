@@ -2,9 +2,12 @@
 // sequence (linear markers only in the left view, velocity markers only in the right one), the
 // start point and the singular points, and — when the method is a Taylor one — the exact samples
 // as ghosts in the velocity view. Buffers grow when a scene needs more room and are
-// otherwise updated in place; a frame change touches two marker instances and nothing else.
+// otherwise updated in place. The current sample of each sequence is a marker of its own, larger
+// (it hides the sample's own marker), on the view's moving layer: a frame change moves two
+// meshes and nothing else, so the rest stays in the static layer (compositor.js); the surfaces
+// and the ghosts are on the transparent layers.
 import * as THREE from 'three';
-import { LAYER_LINEAR, LAYER_VELOCITY } from './views.js';
+import { LAYER_LINEAR, LAYER_VELOCITY, GLASS_COMMON, glassLayer, movingLayer } from './views.js';
 import { layout } from './layout.js';
 
 export const COLORS = {
@@ -137,6 +140,7 @@ export function createObjects(scene) {
     const m = new THREE.Mesh(new THREE.BufferGeometry(), surfaceMaterial(c));
     m.renderOrder = 2;
     m.frustumCulled = false;
+    m.layers.set(GLASS_COMMON);
     scene.add(m);
     return m;
   });
@@ -161,15 +165,22 @@ export function createObjects(scene) {
   const markerMat = new THREE.MeshLambertMaterial();
   const markers = {};
   const seq = {};
+  const currents = {};
   for (const [name, layer] of [
     ['linear', LAYER_LINEAR],
     ['velocity', LAYER_VELOCITY],
   ]) {
     markers[name] = markerMesh(markerGeo, markerMat, 256, layer);
     scene.add(markers[name]);
-    // kept: the samples with a marker (null: all); slot: sample → its instance (−1: none), or
-    // null; a current sample without one is drawn in an extra instance after the others.
-    seq[name] = { xyz: new Float64Array(0), unreached: null, current: -1, kept: null, slot: null };
+    // kept: the samples with a marker (null: all). The current sample is not an instance: it is
+    // the mesh `currents[name]`, on the view's moving layer.
+    seq[name] = { xyz: new Float64Array(0), unreached: null, current: -1, kept: null };
+    const cur = new THREE.Mesh(markerGeo, new THREE.MeshLambertMaterial());
+    cur.layers.set(movingLayer(layer));
+    cur.visible = false;
+    cur.frustumCulled = false;
+    scene.add(cur);
+    currents[name] = cur;
   }
   let radius = 0.01;
 
@@ -180,7 +191,7 @@ export function createObjects(scene) {
     opacity: 0.35,
     depthWrite: false,
   });
-  let ghosts = markerMesh(new THREE.SphereGeometry(1, 10, 6), ghostMat, 256, LAYER_VELOCITY);
+  let ghosts = markerMesh(new THREE.SphereGeometry(1, 10, 6), ghostMat, 256, glassLayer(LAYER_VELOCITY));
   ghosts.count = 0;
   scene.add(ghosts);
 
@@ -250,26 +261,39 @@ export function createObjects(scene) {
   const colors = new Map();
   const colorOf = (hex) => colors.get(hex) ?? colors.set(hex, new THREE.Color(hex)).get(hex);
 
-  /** Draw sample `i` of sequence `name` in instance `slot` (default: its own). */
-  function placeMarker(name, i, highlighted, slot = seq[name].slot ? seq[name].slot[i] : i) {
+  /** Draw sample `i` of sequence `name` in instance `slot`. */
+  function placeMarker(name, i, slot) {
     const s = seq[name];
-    const r = highlighted ? radius * 1.7 : radius;
     const p = s.xyz;
-    m4.makeScale(r, r, r).setPosition(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+    m4.makeScale(radius, radius, radius).setPosition(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
     const mesh = markers[name];
     mesh.setMatrixAt(slot, m4);
-    let hex = COLORS[name];
-    if (s.unreached && s.unreached[i]) hex = COLORS.unreached;
-    if (highlighted) hex = s.unreached && s.unreached[i] ? COLORS.unreached : COLORS.current;
+    const hex = s.unreached && s.unreached[i] ? COLORS.unreached : COLORS[name];
     mesh.setColorAt(slot, colorOf(hex));
   }
 
-  /** The instances drawn for sequence `s`: its markers, plus the extra one of a current sample
-   * that has none. */
-  const instances = (s) => {
-    const shown = s.kept ? s.kept.length : s.xyz.length / 3;
-    return s.current >= 0 && s.slot && s.slot[s.current] < 0 ? shown + 1 : shown;
-  };
+  /** Place every instance of sequence `name`: one per kept sample (all without thinning). */
+  function placeMarkers(name) {
+    const s = seq[name];
+    if (s.kept) s.kept.forEach((i, j) => placeMarker(name, i, j));
+    else for (let i = 0; i < s.xyz.length / 3; i++) placeMarker(name, i, i);
+    markers[name].count = s.kept ? s.kept.length : s.xyz.length / 3;
+    markers[name].instanceMatrix.needsUpdate = true;
+    if (markers[name].instanceColor) markers[name].instanceColor.needsUpdate = true;
+  }
+
+  /** The current sample's own marker (1.7 × larger: it hides the sample's marker, if it has one). */
+  function placeCurrent(name) {
+    const s = seq[name];
+    const cur = currents[name];
+    const i = s.current;
+    cur.visible = markers[name].visible && i >= 0;
+    if (i < 0) return;
+    const p = s.xyz;
+    cur.position.set(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+    cur.scale.setScalar(radius * 1.7);
+    cur.material.color.copy(colorOf(s.unreached && s.unreached[i] ? COLORS.unreached : COLORS.current));
+  }
 
   /** Place the markers of sequence `name` (xyz Float64Array; thinned for long sequences, see
    * markerSamples). `unreached` (Uint8Array or null) marks the frames whose target the arm
@@ -278,7 +302,7 @@ export function createObjects(scene) {
     radius = r;
     const all = xyz.length / 3;
     const kept = markerSamples(xyz, 0.5 * r, unreached);
-    const n = kept ? kept.length + 1 : all;
+    const n = kept ? kept.length : all;
     let mesh = markers[name];
     if (mesh.instanceMatrix.count < n) {
       const bigger = markerMesh(markerGeo, markerMat, Math.max(n, 2 * mesh.instanceMatrix.count), 0);
@@ -293,34 +317,18 @@ export function createObjects(scene) {
     s.xyz = xyz;
     s.unreached = unreached;
     s.kept = kept;
-    s.slot = null;
-    if (kept) {
-      s.slot = new Int32Array(all).fill(-1);
-      kept.forEach((i, j) => (s.slot[i] = j));
-    }
     if (s.current >= all) s.current = -1;
-    if (kept) kept.forEach((i) => placeMarker(name, i, i === s.current));
-    else for (let i = 0; i < all; i++) placeMarker(name, i, i === s.current);
-    if (kept && s.current >= 0 && s.slot[s.current] < 0) placeMarker(name, s.current, true, kept.length);
-    mesh.count = instances(s);
-    mesh.instanceMatrix.needsUpdate = true;
-    mesh.instanceColor.needsUpdate = true;
+    placeMarkers(name);
+    placeCurrent(name);
   }
 
-  /** Highlight frame `n` in both sequences (restores the previous one). No allocation. */
+  /** Highlight frame `n` in both sequences: moves the current markers. No allocation. */
   function setCurrent(n) {
     for (const name of ['linear', 'velocity']) {
       const s = seq[name];
       const count = s.xyz.length / 3;
-      if (s.current === n) continue;
-      const has = (i) => i >= 0 && i < count && (!s.slot || s.slot[i] >= 0);
-      if (has(s.current)) placeMarker(name, s.current, false);
       s.current = n >= 0 && n < count ? n : -1;
-      if (has(s.current)) placeMarker(name, s.current, true);
-      else if (s.current >= 0) placeMarker(name, s.current, true, s.kept.length);
-      markers[name].count = instances(s);
-      markers[name].instanceMatrix.needsUpdate = true;
-      markers[name].instanceColor.needsUpdate = true;
+      placeCurrent(name);
     }
   }
 
@@ -357,6 +365,8 @@ export function createObjects(scene) {
     },
     set markers(v) {
       markers.linear.visible = markers.velocity.visible = v;
+      placeCurrent('linear');
+      placeCurrent('velocity');
     },
   };
 
@@ -370,10 +380,8 @@ export function createObjects(scene) {
     singular.material.color.setHex(p.singular);
     ghostMat.color.setHex(p.ghost);
     for (const name of ['linear', 'velocity']) {
-      const s = seq[name];
-      for (let i = 0; i < s.xyz.length / 3; i++) placeMarker(name, i, i === s.current);
-      markers[name].instanceMatrix.needsUpdate = true;
-      if (markers[name].instanceColor) markers[name].instanceColor.needsUpdate = true;
+      placeMarkers(name);
+      placeCurrent(name);
     }
   }
 
