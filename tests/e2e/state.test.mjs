@@ -181,3 +181,31 @@ test('the exported BVH loads with three.js BVHLoader', async (t) => {
   assert.ok(Math.abs(times[1] - times[0] - 1 / 24) < 1e-6, '24 frames per second');
   await page.close();
 });
+
+test('after an orbit the camera saved at rest is the camera shown from then on', async () => {
+  // Found by the soak (seed 9): OrbitControls' damping has a tail below its change threshold
+  // that kept moving the camera after the page had saved it at rest.
+  const { page } = await openPage(browser, server.url);
+  await choosePreset(page, 'sphere-plane');
+  const box = await page.locator('#gl').boundingBox();
+  const [x, y] = [box.x + box.width * 0.7, box.y + box.height * 0.5];
+  await page.mouse.move(x, y);
+  await page.mouse.down();
+  await page.mouse.move(x + 120, y + 40, { steps: 3 });
+  await page.mouse.up();
+  const camera = () => page.evaluate(() => JSON.stringify(window.__velocurve.summary.view.camera));
+  let last = await camera();
+  for (let i = 0, still = 0; i < 120 && still < 5; i++) {
+    await page.waitForTimeout(200);
+    const now = await camera();
+    still = now === last ? still + 1 : 0;
+    last = now;
+  }
+  const saved = await page.evaluate(() => JSON.parse(localStorage.getItem('velocurve:v1')).view.camera);
+  const shown = JSON.parse(last);
+  for (const k of ['p', 't'])
+    shown[k].forEach((v, i) =>
+      assert.ok(Math.abs(v - saved[k][i]) <= 1e-9, `camera ${k}[${i}]: shown ${v}, saved ${saved[k][i]}`),
+    );
+  await page.close();
+});

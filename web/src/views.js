@@ -275,8 +275,15 @@ export function createViews(
       moving = true;
       changed();
     } else if (moving) {
-      // The camera came to rest (the damping after a drag ends later than the drag).
+      // The camera came to rest (the damping after a drag ends later than the drag). The damping
+      // has a tail below OrbitControls' change threshold that would go on moving the camera
+      // unreported (up to 1e-3 in position), so that the camera saved now would not be the one
+      // shown later (found by the soak, seed 9): one update without damping takes the camera
+      // where the tail would, at once, and ends it.
       moving = false;
+      controls.enableDamping = false;
+      if (controls.update()) changed();
+      controls.enableDamping = true;
       onRest();
     }
     const t = performance.now();
