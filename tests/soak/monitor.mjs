@@ -129,6 +129,15 @@ export function monitor() {
           .filter((t) => t.duration > 300)
           .map((t) => [Math.round(t.start), Math.round(t.duration)]);
       for (const t of longTasks.splice(0)) out.rawTask = Math.max(out.rawTask, t.duration);
+      // The marks are only needed for frames not yet taken (those of the last seconds): the
+      // monitor's own arrays live in the page's JS heap, which the memory check measures (seed
+      // 11 failed it by 1.2 MiB after four minutes; marks kept for the whole run are of that
+      // order, suspected, not confirmed).
+      const cut = performance.now() - 10_000;
+      let k = 0;
+      while (k < marks.length - 1 && marks[k][0] < cut) k++;
+      if (k) marks.splice(0, k);
+      out.marks = marks.length;
       return out;
     },
   };
