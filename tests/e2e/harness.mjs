@@ -154,7 +154,7 @@ export function recordShownFrames(page) {
     window.__shown = [];
     const el = document.querySelector('[data-tl=readout]');
     new MutationObserver(() => {
-      const m = /^frame (\d+)/.exec(el.textContent);
+      const m = /^frame\s+(\d+)/.exec(el.textContent);
       if (m) window.__shown.push([Number(m[1]), performance.now()]);
     }).observe(el, { childList: true, characterData: true, subtree: true });
   });

@@ -2,7 +2,7 @@
 // keys being ignored while the user types in a field.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { pageState, choosePreset, useBrowser } from './harness.mjs';
+import { pageState, choosePreset, useBrowser, revision, waitForRecompute } from './harness.mjs';
 
 let server, browser, page, errors;
 useBrowser((s) => ({ server, browser, page, errors } = s), {
@@ -27,7 +27,7 @@ test('Play advances frames; the button is then named Pause and stops playback', 
   assert.equal(await page.getByRole('button', { name: 'Play', exact: true }).count(), 1);
   await page.waitForTimeout(400);
   assert.equal(await frame(), stopped, 'paused: the frame stays');
-  assert.match(await readout(), new RegExp(`^frame ${stopped} / 48`));
+  assert.match(await readout(), new RegExp(`^frame\\s+${stopped} / 48`));
 });
 
 test('arrow keys step one frame, Space plays and pauses', async () => {
@@ -67,5 +67,52 @@ test('keys typed into a field do not drive the timeline', async () => {
   assert.equal(st.frame, before.frame);
   assert.equal(st.playing, false);
   await q.fill('z - 0.6'); // undo the typed space
+  assert.deepEqual(errors, []);
+});
+
+test('the views keep their size while playing, also when frames are skipped', async () => {
+  // 120 frames/s over 3 s: more than any screen shows, so frames are skipped and the timeline
+  // says so (timeline.js). That note, and the frame counter's digits, once widened the readout
+  // until the timeline wrapped: the views shrank while playing and were redrawn at full cost.
+  const r = await revision(page);
+  await page.locator('[data-tl=fps]').fill('120');
+  await page.locator('[data-tl=fps]').press('Enter');
+  await waitForRecompute(page, r);
+  await page.getByRole('slider', { name: 'Frame' }).evaluate((el) => {
+    el.value = '0';
+    el.dispatchEvent(new Event('input', { bubbles: true }));
+  });
+  const box = () =>
+    page.evaluate(() => {
+      const size = (id) => {
+        const b = document.getElementById(id).getBoundingClientRect();
+        return [b.width, b.height];
+      };
+      return { gl: size('gl'), timeline: size('timeline') };
+    });
+  const before = await box();
+  await page.evaluate(() => {
+    // Every size the views have from now on (the first: the size when observed).
+    window.__sizes = [];
+    new ResizeObserver((es) => {
+      for (const e of es) window.__sizes.push([e.contentRect.width, e.contentRect.height]);
+    }).observe(document.getElementById('gl'));
+  });
+  await page.getByRole('button', { name: 'Play', exact: true }).click();
+  await page.waitForFunction(
+    () => /showing/.test(document.querySelector('[data-tl=readout]').textContent),
+    null,
+    { timeout: 20000 },
+  );
+  assert.match(await readout(), /showing \d+ of 120 frames\/s \(real time kept\)/);
+  const note = page.locator('[data-tl=readout] .skip-note');
+  await page.waitForTimeout(1500);
+  const during = await box();
+  await page.getByRole('button', { name: 'Pause', exact: true }).click();
+  assert.deepEqual(during, before, 'the views and the timeline keep their size');
+  assert.equal(await note.count(), 1, 'the note is an element of its own');
+  const sizes = await page.evaluate(() => window.__sizes);
+  assert.equal(new Set(sizes.map(String)).size, 1, `the views' sizes while playing: ${sizes.join(' ')}`);
+  assert.equal(await note.isVisible(), false, 'paused: the note is gone');
   assert.deepEqual(errors, []);
 });

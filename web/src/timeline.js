@@ -21,6 +21,15 @@ export function createTimeline(root, { onFrame, onTiming }) {
   const loop = el('loop');
   const rate = el('rate');
   const readout = el('readout');
+  // The readout's text is as wide for every frame of a scene (the numbers padded with figure
+  // spaces, as wide as a digit in tabular figures), and the note that frames are skipped is laid
+  // over the views: a timeline that changed width or wrapped while playing would resize the
+  // views, and so redraw them at full cost (the static layer cached for playback is dropped).
+  const counter = document.createElement('span');
+  const skipNote = document.createElement('span');
+  skipNote.className = 'skip-note';
+  skipNote.hidden = true;
+  readout.replaceChildren(counter, skipNote);
   const fpsIn = el('fps');
   const durIn = el('duration');
 
@@ -36,9 +45,25 @@ export function createTimeline(root, { onFrame, onTiming }) {
   let shownCount = 0;
   let skipping = '';
 
+  const FIGURE_SPACE = '\u2007';
   function showFrame() {
     slider.value = String(frame);
-    readout.textContent = `frame ${frame} / ${count - 1} · t = ${(frame / fps).toFixed(3)} s${skipping}`;
+    const last = String(count - 1);
+    const t = (frame / fps).toFixed(3);
+    const tMax = ((count - 1) / fps).toFixed(3);
+    counter.textContent =
+      `frame ${String(frame).padStart(last.length, FIGURE_SPACE)} / ${last}` +
+      ` · t = ${t.padStart(tMax.length, FIGURE_SPACE)} s`;
+    if (skipNote.dataset.text !== skipping) {
+      // The separator is read out but not shown (the note stands apart, over the views).
+      const sep = Object.assign(document.createElement('span'), {
+        className: 'skip-sep',
+        textContent: ' · ',
+      });
+      skipNote.replaceChildren(sep, skipping);
+      skipNote.dataset.text = skipping;
+      skipNote.hidden = !skipping;
+    }
     onFrame(frame);
   }
 
@@ -51,7 +76,7 @@ export function createTimeline(root, { onFrame, onTiming }) {
     const sceneRate = fps * parseFloat(rate.value);
     skipping =
       shownRate < 0.9 * sceneRate
-        ? ` · showing ${shownRate.toFixed(0)} of ${sceneRate.toFixed(0)} frames/s (real time kept)`
+        ? `showing ${shownRate.toFixed(0)} of ${sceneRate.toFixed(0)} frames/s (real time kept)`
         : '';
     shownSince = now;
     shownCount = 0;
