@@ -116,3 +116,45 @@ test('the views keep their size while playing, also when frames are skipped', as
   assert.equal(await note.isVisible(), false, 'paused: the note is gone');
   assert.deepEqual(errors, []);
 });
+
+test('while playing the math panel lags at most a quarter second; paused, it shows the frame', async () => {
+  // The panel's numbers are filled at most every 250 ms while playing (overlay.js), and at once
+  // for the frame playback stops at. Three pauses: a panel not filled at the pause would show
+  // the frame paused at by chance in about one in four.
+  await page.locator('#math').evaluate((el) => {
+    el.open = true;
+    el.scrollIntoView();
+  });
+  const fps = (await pageState(page)).scene.fps;
+  const shownT = () => page.locator('#math [data-cell=t]').textContent().then(Number);
+  const lags = [];
+  for (let k = 0; k < 3; k++) {
+    await page.getByRole('button', { name: 'Play', exact: true }).click();
+    for (let i = 0; i < 4; i++) {
+      await page.waitForTimeout(120);
+      const [t, f] = await page.evaluate(() => [
+        Number(document.querySelector('#math [data-cell=t]').textContent),
+        window.__velocurve.state.frame,
+      ]);
+      lags.push(f / fps - t);
+    }
+    // Paused in one task with the reading: no timer of the panel's runs in between.
+    const [t, frame] = await page.evaluate(() => {
+      document.querySelector('[data-tl=play]').click();
+      return [
+        Number(document.querySelector('#math [data-cell=t]').textContent),
+        window.__velocurve.state.frame,
+      ];
+    });
+    assert.equal((await pageState(page)).playing, false);
+    assert.ok(Math.abs(t - frame / fps) < 1e-4, `pause ${k}: t shown ${t}, frame ${frame} at ${fps} fps`);
+    assert.equal(await shownT(), t);
+  }
+  // Playing, the time shown trails the frame by the fill interval and the time between two
+  // frames shown at most (or leads it, after the loop wrapped).
+  assert.ok(
+    lags.every((d) => d < 0.4 || d < -0.5),
+    `lags ${lags.map((d) => d.toFixed(3))}`,
+  );
+  assert.deepEqual(errors, []);
+});

@@ -167,7 +167,7 @@ async function main() {
     objects.setCurrent(n);
     arms[0].show(n);
     arms[1].show(n);
-    overlay.show(n);
+    overlay.show(n, { playing: timeline.playing });
     const t = current ? current.velocity.t[Math.min(n, current.velocity.t.length - 1)] : 0;
     plots.setTime(t);
     editor.setTime(t);
@@ -177,6 +177,8 @@ async function main() {
   }
   timeline = createTimeline($('timeline'), {
     onFrame,
+    // The math panel is filled less often while playing (overlay.js): the frame paused at, now.
+    onPause: (n) => !drawing && overlay.show(n),
     onTiming: (key, text) => {
       preset = '';
       session.edit((d) => (d[key] = numberOrText(text)));

@@ -105,8 +105,33 @@ export function createOverlay(scene, panel) {
     cells.dp.textContent = `(${fmt(dx)}, ${fmt(dy)}, ${fmt(dz)})  |Δp| = ${fmt(Math.hypot(dx, dy, dz))}`;
   }
 
-  /** Show frame n: arrows in both views, the panel for the velocity sequence. */
-  function show(n) {
+  // The panel while playing: its numbers at most every PLAYING_FILL_MS (at 24 frames a second
+  // they cannot be read; each change re-rasterises the panel, which on software WebGL costs
+  // about as much as drawing the views: bench/fluid.mjs), and not while it is scrolled out of
+  // sight. The frame shown when playback stops (or the panel comes into sight) is filled at once.
+  const PLAYING_FILL_MS = 250;
+  let wanted = -1; // the frame it should show
+  let lastFill = -Infinity;
+  let timer = 0;
+  let inSight = true;
+  new IntersectionObserver((entries) => {
+    inSight = entries[entries.length - 1].isIntersecting;
+    if (inSight) fillWanted();
+  }).observe(panel);
+
+  function fillWanted() {
+    clearTimeout(timer);
+    timer = 0;
+    const stride = layout.frame?.Stride ?? Infinity;
+    const f = frames[1];
+    if (wanted < 0 || !f || (wanted + 1) * stride > f.length || panel.open === false) return;
+    fillPanel(f, wanted * stride);
+    lastFill = performance.now();
+  }
+
+  /** Show frame n: arrows in both views, the panel for the velocity sequence (throttled while
+   * `playing`, see above). */
+  function show(n, { playing = false } = {}) {
     const stride = layout.frame?.Stride ?? Infinity;
     for (let v = 0; v < 2; v++) {
       const f = frames[v];
@@ -116,8 +141,12 @@ export function createOverlay(scene, panel) {
       }
       placeArrows(sets[v], f, n * stride);
     }
-    const f = frames[1];
-    if (f && (n + 1) * stride <= f.length && panel.open !== false) fillPanel(f, n * stride);
+    wanted = n;
+    if (!playing) return fillWanted();
+    if (!inSight || timer) return;
+    const wait = lastFill + PLAYING_FILL_MS - performance.now();
+    if (wait <= 0) fillWanted();
+    else timer = setTimeout(fillWanted, wait);
   }
 
   /** Colours for a light (true) or dark background. */

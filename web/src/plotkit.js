@@ -60,10 +60,16 @@ export function createLayeredCanvas(canvas, draw) {
       }
       used++;
       const px = Math.round(f.px(x));
-      el.style.transform = `translate(${at.x + px}px, ${at.y + f.rect.y}px)`;
-      el.style.height = `${f.rect.h}px`;
-      el.style.background = PLOT_COLORS.cursor;
-      el.hidden = !(px >= f.rect.x - 1 && px <= f.rect.x + f.rect.w + 1);
+      // Only what changed is written: a cursor moves in every frame of playback.
+      const last = (el.written ??= {});
+      const set = (key, value) => {
+        if (last[key] !== value) el.style[key] = last[key] = value;
+      };
+      set('transform', `translate(${at.x + px}px, ${at.y + f.rect.y}px)`);
+      set('height', `${f.rect.h}px`);
+      set('background', PLOT_COLORS.cursor);
+      const hide = !(px >= f.rect.x - 1 && px <= f.rect.x + f.rect.w + 1);
+      if (el.hidden !== hide) el.hidden = hide;
     },
   };
   /** Place the cursors where the overlay says (the canvas is not touched). */

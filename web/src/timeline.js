@@ -2,8 +2,8 @@
 // scene's fps and duration. Space plays/pauses and ← → step one frame when the focus is on the
 // page itself, the views or the frame slider; on any other control Space and Enter press that
 // control, as everywhere. tick(now) runs in the render loop and calls onFrame(n) only when the
-// frame changes. fps and duration are sent as typed (onTiming(key, text)); the core says what
-// is wrong with a bad value, next to its input.
+// frame changes, onPause(n) when playback stops. fps and duration are sent as typed
+// (onTiming(key, text)); the core says what is wrong with a bad value, next to its input.
 
 /** Where the playback keys act: the page body, the 3D views, the frame slider. */
 function playbackTarget(t) {
@@ -12,7 +12,7 @@ function playbackTarget(t) {
   return t.matches?.('input[type="range"][data-tl="slider"]') ?? false;
 }
 
-export function createTimeline(root, { onFrame, onTiming }) {
+export function createTimeline(root, { onFrame, onTiming, onPause = () => {} }) {
   const el = (name) => root.querySelector(`[data-tl=${name}]`);
   const play = el('play');
   const slider = el('slider');
@@ -103,6 +103,7 @@ export function createTimeline(root, { onFrame, onTiming }) {
       skipping = '';
       showFrame();
     }
+    if (!p) onPause(frame);
   }
 
   function tick(now) {

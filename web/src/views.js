@@ -313,7 +313,9 @@ export function createViews(
   }
 
   function draw(mode) {
-    const h = canvas.clientHeight;
+    // The size layout() saw (kept by a ResizeObserver): reading clientHeight here would force a
+    // layout of the page in every animation frame (the readout and cursors changed), 2 ms each.
+    const h = size ? size.h : canvas.clientHeight;
     if (mode === 'fast') {
       // Adapt the resolution to the time between fast frames (what the renderer keeps up with).
       const t = performance.now();
