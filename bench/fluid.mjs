@@ -1,5 +1,5 @@
 // The page's fluidity in headless Chromium (software WebGL, SwiftShader): time to the first
-// rendered frame, playback of presets (requestAnimationFrame rate, distinct frame numbers shown,
+// rendered frame, playback of presets (requestAnimationFrame rate, frame numbers shown (changes),
 // main-thread time per frame) and a parameter slider dragged on the default scene (redraws per
 // second, each a new result, and the final state drawn). bench/run.mjs calls pageFluid(); run
 // alone on an existing build:
@@ -139,7 +139,16 @@ export async function playback(browser, url, viewport, preset, seconds = 4, init
     });
     const secs = r.window / 1000;
     const rafTimes = new Set(r.frames.map((f) => f[0]));
-    const shown = new Set(r.frames.map((f) => f[2]));
+    // Frames shown: animation frames that show another frame number than the one before (a
+    // count of distinct numbers would stop at the scene's frame count: a preset loops).
+    // The frame number at the end of each animation frame (its last callback).
+    const atEnd = new Map(r.frames.map((f) => [f[0], f[2]]));
+    let shown = 0;
+    let prev = null;
+    for (const n of atEnd.values()) {
+      if (prev !== null && n !== prev) shown++;
+      prev = n;
+    }
     return {
       preset,
       ...info,
@@ -148,7 +157,7 @@ export async function playback(browser, url, viewport, preset, seconds = 4, init
       cache_wait_ms: cacheMs,
       seconds: secs,
       raf_per_s: rafTimes.size / secs,
-      distinct_frames_per_s: shown.size / secs,
+      distinct_frames_per_s: shown / secs,
       main_ms_median: median(r.measures),
       main_ms_p90: r.measures.sort((a, b) => a - b)[Math.floor(0.9 * r.measures.length)],
       raf_ms_median: median(r.frames.map((f) => f[1])),
