@@ -21,7 +21,12 @@ export const PLOT_COLORS = {
  * static layer back to its canvas on every frame of playback cost software-rendered Chromium a
  * large part of the frame: five canvases; README, Performance, "Fluid without a GPU".) */
 export function createLayeredCanvas(canvas, draw) {
-  const ctx = canvas.getContext('2d');
+  // Drawn by the CPU (willReadFrequently asks Chromium for a canvas not rasterised on the GPU):
+  // without a GPU, the GPU canvas is drawn by SwiftShader in the same process and thread as the
+  // views and the page's compositing; a slider drag redrew 4.5 → 6.5 bundles a second with
+  // this (three alternating pairs of /tmp runs, 18–24 → 23–29 bundles in 4 s). With a GPU the
+  // plots are small enough for the CPU either way.
+  const ctx = canvas.getContext('2d', { willReadFrequently: true });
   const host = canvas.parentElement;
   host.classList.add('plot-host');
   let w = 1;
