@@ -377,6 +377,10 @@ void main() {
     if (cache.version !== version || !cache.steps) {
       cache.version = version;
       cache.steps = steps(allMasks);
+      if (!playbackWarm) {
+        playbackWarm = true;
+        warm({ playback: true });
+      }
     }
     cache.steps.shift()();
     renderer.setRenderTarget(null);
@@ -505,15 +509,18 @@ void main() {
     renderer.autoClear = auto;
   }
 
-  /** Compile the quads' shaders (a promise). */
-  function warm() {
+  /** Compile quad shaders (a promise): by default the copy every frame needs; with `playback`
+   * those of composite(), compiled once the first static cache is started rather than before
+   * the first frame (software WebGL compiles them on its only GPU thread, before any frame). */
+  function warm({ playback = false } = {}) {
     const group = new THREE.Scene();
-    for (const mat of [copyMat, fillMat, compMat]) {
+    for (const mat of playback ? [fillMat, compMat] : [copyMat]) {
       const q = new THREE.Mesh(quad.geometry, mat);
       group.add(q);
     }
-    return renderer.compileAsync(group, ortho);
+    return renderer.compileAsync(group, ortho).catch(() => {});
   }
+  let playbackWarm = false;
 
   return {
     warm,

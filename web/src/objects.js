@@ -125,6 +125,16 @@ function fillGeometry(obj, attrs, index = null) {
   geo.boundingBox = null;
 }
 
+/** A geometry with no vertices yet but the attributes it will hold: the shader compiled for it
+ * before the first scene arrives (views.warm) is then the one used once it is filled (without
+ * a position attribute three.js compiles another variant: three wasted programs at start-up,
+ * each about 80 ms of software WebGL before the first frame). */
+function emptyGeometry(...names) {
+  const geo = new THREE.BufferGeometry();
+  for (const n of names) geo.setAttribute(n, new THREE.BufferAttribute(new Float32Array(0), 3));
+  return geo;
+}
+
 function markerMesh(geometry, material, capacity, layer) {
   const mesh = new THREE.InstancedMesh(geometry, material, capacity);
   mesh.layers.set(layer);
@@ -137,7 +147,7 @@ function markerMesh(geometry, material, capacity, layer) {
 
 export function createObjects(scene) {
   const surfaces = [COLORS.g, COLORS.q].map((c) => {
-    const m = new THREE.Mesh(new THREE.BufferGeometry(), surfaceMaterial(c));
+    const m = new THREE.Mesh(emptyGeometry('position', 'normal'), surfaceMaterial(c));
     m.renderOrder = 2;
     m.frustumCulled = false;
     m.layers.set(GLASS_COMMON);
@@ -153,7 +163,7 @@ export function createObjects(scene) {
   ];
   const lines = [];
   for (let i = 0; i < MAX_COMPONENTS; i++) {
-    const line = new THREE.Line(new THREE.BufferGeometry(), curveMats[1]);
+    const line = new THREE.Line(emptyGeometry('position'), curveMats[1]);
     line.renderOrder = 1;
     line.visible = false;
     line.frustumCulled = false;
