@@ -29,7 +29,8 @@ import { applyArcTable } from './arcTable.js';
 import { isEmbed } from './embed.js';
 import { wireTeaching } from './teaching.js';
 import { createProgress } from './progress.js';
-import { countUnreached, unreachedMask, records } from './records.js';
+import { unreachedMask } from './records.js';
+import { runInSlices, statusText, boxWarningText, markerRadius, framingPoints } from './drawing.js';
 
 const $ = (id) => document.getElementById(id);
 const body = document.body;
@@ -250,33 +251,20 @@ async function main() {
   }
 
   // ---- drawing a bundle ------------------------------------------------------------------
-  // A bundle is drawn in stages; when a stage has taken more than SLICE_MS the next one waits for
-  // the next task, so that a heavy scene (100,001 frames per sequence) does not hold the main
-  // thread for one long task (issue 15: no long task over 50 ms; the soak's 200 ms). A newer
+  // A bundle is drawn in stages, in tasks of about 20 ms (drawing.js runInSlices); a newer
   // bundle drawn meanwhile supersedes the rest. While a bundle is being drawn the page stays
   // busy (body[data-busy]) and playback holds its frame (the arms and the timeline would not
   // agree on the frame count half-way).
   let lastBounds = '';
-  const SLICE_MS = 20;
   function showIdle() {
     if (!drawing) body.dataset.busy = String(client.busy);
   }
-  const nextTask = () =>
-    globalThis.scheduler?.yield ? globalThis.scheduler.yield() : new Promise((r) => setTimeout(r, 0));
   async function draw(b, reframe) {
     const token = ++drawToken;
     drawing = true;
     body.dataset.busy = 'true';
-    let t = performance.now();
     try {
-      for (const stage of drawStages(b, reframe)) {
-        stage();
-        if (performance.now() - t > SLICE_MS) {
-          await nextTask();
-          if (token !== drawToken) return;
-          t = performance.now();
-        }
-      }
+      await runInSlices(drawStages(b, reframe), () => token !== drawToken);
     } finally {
       if (token === drawToken) {
         drawing = false;
@@ -319,8 +307,10 @@ async function main() {
           locks: session.locks,
           draft: session.draft,
         });
-        showStatus(b);
-        showBoxWarning(b);
+        $('status').textContent = statusText(b);
+        const warning = $('box-warning');
+        warning.textContent = boxWarningText(b);
+        warning.hidden = !warning.textContent;
         display.resolution = s.resolution;
         gui.controllersRecursive().forEach((c) => c.updateDisplay());
       },
@@ -371,59 +361,8 @@ async function main() {
     b.radius = 0.5 * Math.hypot(x1 - x0, y1 - y0, z1 - z0);
   }
 
-  function showStatus(b) {
-    const S = layout.singular;
-    const n = b.singular.length / S.Stride;
-    const parts = [];
-    for (let i = 0; i < n; i++) {
-      const r = b.singular.subarray(i * S.Stride, (i + 1) * S.Stride);
-      const at = `(${[r[S.P], r[S.P + 1], r[S.P + 2]].map((x) => +x.toFixed(3)).join(', ')})`;
-      parts.push(
-        r[S.Crossing] > 0.5
-          ? `singular point ${at} crossed ${r[S.Crossings]}×`
-          : `near-singular passage ${at} (σ = ${r[S.Sigma].toPrecision(2)}) followed round`,
-      );
-    }
-    const missV = countUnreached(b.velocity.arm);
-    const missL = countUnreached(b.linear.arm);
-    const armText = !b.velocity.arm
-      ? ''
-      : missV || missL
-        ? ` · arm: ${missV} velocity and ${missL} linear targets out of reach (red)`
-        : ' · arm: every target reached';
-    $('status').textContent =
-      `${b.count} samples per sequence · method ${b.methodLabel ?? b.method} · arc length ${b.length.toFixed(4)}` +
-      parts.map((p) => ` · ${p}`).join('') +
-      armText;
-  }
-
-  /** Say so when samples lie outside the box (or an automatic box hit its size limit). */
-  function showBoxWarning(b) {
-    const [x0, y0, z0, x1, y1, z1] = b.bounds;
-    const eps = 1e-9 * b.radius;
-    let out = 0;
-    for (const p of [b.velocity.positions, b.linear.positions]) {
-      for (let i = 0; i + 2 < p.length; i += 3) {
-        const x = p[i];
-        const y = p[i + 1];
-        const z = p[i + 2];
-        if (x < x0 - eps || x > x1 + eps || y < y0 - eps || y > y1 + eps || z < z0 - eps || z > z1 + eps)
-          out++;
-      }
-    }
-    const el = $('box-warning');
-    el.textContent = out
-      ? `${out} samples lie outside the box: tick Box → Auto, or make the box larger.`
-      : b.boundsClipped
-        ? 'The curve leaves the box: the automatic box stopped at its size limit.'
-        : '';
-    el.hidden = !el.textContent;
-  }
-
   function placeMarkers(b) {
-    // Markers 0.4 of the linear step across (gaps stay visible), within sane bounds of the scene.
-    const step = Math.abs(b.length) / Math.max(b.count - 1, 1);
-    const r = Math.min(Math.max(step * 0.2, b.radius * 0.005), b.radius * 0.02) * display.markerSize;
+    const r = markerRadius(b, display.markerSize);
     // Red: a target out of the arm's reach, or a frame over a limit.
     const red = (arm, seq) => {
       const a = unreachedMask(arm, b.count);
@@ -439,27 +378,7 @@ async function main() {
 
   /** Fit the camera to what matters: the curve inside the bounds, the samples, the arm. */
   function frameCamera(b) {
-    const arrays = [
-      ...(b.components ?? []),
-      records(b.velocity.positions, 3, 3),
-      records(b.linear.positions, 3, 3),
-    ];
-    const size = (list) => {
-      const box = new THREE.Box3();
-      const v = new THREE.Vector3();
-      for (const a of list) for (let i = 0; i + 2 < a.length; i += 3) box.expandByPoint(v.fromArray(a, i));
-      return box.isEmpty() ? 0 : box.getSize(v).length();
-    };
-    // The whole arm too, unless it would shrink the curve to a corner (the automatic arm stands
-    // far off); then only its hand comes into view.
-    const arm = b.velocity.arm;
-    if (arm) {
-      // The joints' xyz of every frame (the fields before Reached).
-      const A = layout.arm;
-      const withArm = [...arrays, records(arm, A.Stride, A.Reached)];
-      if (size(withArm) <= 1.6 * size(arrays)) arrays.splice(0, arrays.length, ...withArm);
-    }
-    if (!views.fitPoints(arrays)) {
+    if (!views.fitPoints(framingPoints(b))) {
       const [x0, y0, z0, x1, y1, z1] = b.bounds;
       views.frame([
         [x0, y0, z0],

@@ -1,0 +1,113 @@
+// What main.js needs to draw a bundle, apart from the page's parts it composes: running the
+// drawing in stages (no long task), and the pure functions of a bundle that say what to show —
+// the status line, the box warning, the markers' size, the points the camera frames.
+import { layout } from './layout.js';
+import { countUnreached, records } from './records.js';
+
+/** When a stage has taken more than SLICE_MS the next one waits for the next task. */
+export const SLICE_MS = 20;
+
+const nextTask = () =>
+  globalThis.scheduler?.yield ? globalThis.scheduler.yield() : new Promise((r) => setTimeout(r, 0));
+
+/** Run `stages` (functions) in order, yielding to the browser between them once a run of them
+ * has taken SLICE_MS, so that a heavy scene (100,001 frames per sequence) does not hold the main
+ * thread for one long task (issue 15: no long task over 50 ms; the soak's 200 ms). Stops, and
+ * resolves false, when `superseded()` says a newer bundle is being drawn; else resolves true. */
+export async function runInSlices(stages, superseded) {
+  let t = performance.now();
+  for (const stage of stages) {
+    stage();
+    if (performance.now() - t > SLICE_MS) {
+      await nextTask();
+      if (superseded()) return false;
+      t = performance.now();
+    }
+  }
+  return true;
+}
+
+/** The status line: samples, method, arc length, singular passages, the arm's reach. */
+export function statusText(b) {
+  const S = layout.singular;
+  const n = b.singular.length / S.Stride;
+  const parts = [];
+  for (let i = 0; i < n; i++) {
+    const r = b.singular.subarray(i * S.Stride, (i + 1) * S.Stride);
+    const at = `(${[r[S.P], r[S.P + 1], r[S.P + 2]].map((x) => +x.toFixed(3)).join(', ')})`;
+    parts.push(
+      r[S.Crossing] > 0.5
+        ? `singular point ${at} crossed ${r[S.Crossings]}×`
+        : `near-singular passage ${at} (σ = ${r[S.Sigma].toPrecision(2)}) followed round`,
+    );
+  }
+  const missV = countUnreached(b.velocity.arm);
+  const missL = countUnreached(b.linear.arm);
+  const armText = !b.velocity.arm
+    ? ''
+    : missV || missL
+      ? ` · arm: ${missV} velocity and ${missL} linear targets out of reach (red)`
+      : ' · arm: every target reached';
+  return (
+    `${b.count} samples per sequence · method ${b.methodLabel ?? b.method} · arc length ${b.length.toFixed(4)}` +
+    parts.map((p) => ` · ${p}`).join('') +
+    armText
+  );
+}
+
+/** What to say when samples lie outside the box (or an automatic box hit its size limit); ''
+ * when all is well. */
+export function boxWarningText(b) {
+  const [x0, y0, z0, x1, y1, z1] = b.bounds;
+  const eps = 1e-9 * b.radius;
+  let out = 0;
+  for (const p of [b.velocity.positions, b.linear.positions]) {
+    for (let i = 0; i + 2 < p.length; i += 3) {
+      const x = p[i];
+      const y = p[i + 1];
+      const z = p[i + 2];
+      if (x < x0 - eps || x > x1 + eps || y < y0 - eps || y > y1 + eps || z < z0 - eps || z > z1 + eps) out++;
+    }
+  }
+  if (out) return `${out} samples lie outside the box: tick Box → Auto, or make the box larger.`;
+  return b.boundsClipped ? 'The curve leaves the box: the automatic box stopped at its size limit.' : '';
+}
+
+/** The markers' radius: 0.4 of the linear step across (gaps stay visible), within sane bounds
+ * of the scene, times the display's marker size. */
+export function markerRadius(b, markerSize) {
+  const step = Math.abs(b.length) / Math.max(b.count - 1, 1);
+  return Math.min(Math.max(step * 0.2, b.radius * 0.005), b.radius * 0.02) * markerSize;
+}
+
+/** The points the camera frames (flat xyz arrays): the curve inside the bounds, the samples,
+ * and the whole arm unless it would shrink the curve to a corner (the automatic arm stands far
+ * off; then only its hand, a sample, comes into view). */
+export function framingPoints(b) {
+  const arrays = [
+    ...(b.components ?? []),
+    records(b.velocity.positions, 3, 3),
+    records(b.linear.positions, 3, 3),
+  ];
+  const arm = b.velocity.arm;
+  if (!arm) return arrays;
+  // The joints' xyz of every frame (the fields before Reached).
+  const A = layout.arm;
+  const withArm = [...arrays, records(arm, A.Stride, A.Reached)];
+  return diagonal(withArm) <= 1.6 * diagonal(arrays) ? withArm : arrays;
+}
+
+/** The diagonal of the bounding box of flat xyz arrays (0 for none). */
+function diagonal(list) {
+  let [x0, y0, z0, x1, y1, z1] = [Infinity, Infinity, Infinity, -Infinity, -Infinity, -Infinity];
+  for (const a of list)
+    for (let i = 0; i + 2 < a.length; i += 3) {
+      x0 = Math.min(x0, a[i]);
+      x1 = Math.max(x1, a[i]);
+      y0 = Math.min(y0, a[i + 1]);
+      y1 = Math.max(y1, a[i + 1]);
+      z0 = Math.min(z0, a[i + 2]);
+      z1 = Math.max(z1, a[i + 2]);
+    }
+  return x0 > x1 ? 0 : Math.hypot(x1 - x0, y1 - y0, z1 - z0);
+}
