@@ -377,10 +377,7 @@ void main() {
     if (cache.version !== version || !cache.steps) {
       cache.version = version;
       cache.steps = steps(allMasks);
-      if (!playbackWarm) {
-        playbackWarm = true;
-        warm({ playback: true });
-      }
+      warmPlayback(allMasks);
     }
     cache.steps.shift()();
     renderer.setRenderTarget(null);
@@ -509,21 +506,32 @@ void main() {
     renderer.autoClear = auto;
   }
 
-  /** Compile quad shaders (a promise): by default the copy every frame needs; with `playback`
-   * those of composite(), compiled once the first static cache is started rather than before
-   * the first frame (software WebGL compiles them on its only GPU thread, before any frame). */
-  function warm({ playback = false } = {}) {
-    const group = new THREE.Scene();
-    for (const mat of playback ? [fillMat, compMat] : [copyMat]) {
-      const q = new THREE.Mesh(quad.geometry, mat);
-      group.add(q);
-    }
-    return renderer.compileAsync(group, ortho).catch(() => {});
+  /** Compile the copy quad's shader (a promise): every frame needs it. */
+  function warm() {
+    return renderer.compileAsync(new THREE.Mesh(quad.geometry, copyMat), ortho).catch(() => {});
   }
+
+  /** Start compiling what the static cache and playback need and the first frame does not: the
+   * peeling copies of the transparent materials and composite()'s quads. Called once the first
+   * full frame is drawn: software WebGL compiles on the thread that draws, so before the first
+   * frame they would delay it, and compiled by the cache's first build step itself they made a
+   * long task of 400–700 ms (bench/heavy.mjs --profile: getProgramInfoLog). Without
+   * KHR_parallel_shader_compile (SwiftShader has none) the compile goes on in the GPU process;
+   * the first use, a second later at least (views.js CACHE_IDLE_MS), finds it done. */
   let playbackWarm = false;
+  function warmPlayback(allMasks) {
+    if (playbackWarm) return;
+    playbackWarm = true;
+    const quads = new THREE.Scene();
+    for (const mat of [fillMat, compMat]) quads.add(new THREE.Mesh(quad.geometry, mat));
+    renderer.compile(quads, ortho);
+    const glass = allMasks.reduce((m, x) => m | x.glass, 0);
+    withPeelMaterials({ ranks: new Map() }, glass, () => renderer.compile(scene, camera));
+  }
 
   return {
     warm,
+    warmPlayback,
     resize,
     full,
     fast,

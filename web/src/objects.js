@@ -135,6 +135,16 @@ function emptyGeometry(...names) {
   return geo;
 }
 
+/** Marker spheres coarser as there are more of them: a long sequence's markers are a few
+ * pixels across, and software WebGL pays per triangle (4000 spheres of 320 triangles a view
+ * kept a frame of the 100,001-frame scene near a second: bench/heavy.mjs). */
+const MARKER_LODS = [
+  [300, new THREE.SphereGeometry(1, 16, 10)], // up to 300 markers: 320 triangles each
+  [1000, new THREE.SphereGeometry(1, 8, 6)], // up to 1000: 80
+  [Infinity, new THREE.IcosahedronGeometry(1, 0)], // more: 20
+];
+const markerGeometry = (n) => MARKER_LODS.find(([most]) => n <= most)[1];
+
 function markerMesh(geometry, material, capacity, layer) {
   const mesh = new THREE.InstancedMesh(geometry, material, capacity);
   mesh.layers.set(layer);
@@ -171,7 +181,7 @@ export function createObjects(scene) {
     lines.push(line);
   }
 
-  const markerGeo = new THREE.SphereGeometry(1, 16, 10);
+  const markerGeo = markerGeometry(0);
   const markerMat = new THREE.MeshLambertMaterial();
   const markers = {};
   const seq = {};
@@ -201,7 +211,8 @@ export function createObjects(scene) {
     opacity: 0.35,
     depthWrite: false,
   });
-  let ghosts = markerMesh(new THREE.SphereGeometry(1, 10, 6), ghostMat, 256, glassLayer(LAYER_VELOCITY));
+  const ghostGeo = new THREE.SphereGeometry(1, 10, 6);
+  let ghosts = markerMesh(ghostGeo, ghostMat, 256, glassLayer(LAYER_VELOCITY));
   ghosts.count = 0;
   scene.add(ghosts);
 
@@ -210,6 +221,7 @@ export function createObjects(scene) {
   function setGhosts(xyz, r) {
     const kept = xyz ? markerSamples(xyz, 0.5 * r) : null;
     const n = kept ? kept.length : xyz ? xyz.length / 3 : 0;
+    ghosts.geometry = n > MARKER_LODS[0][0] ? markerGeometry(n) : ghostGeo;
     if (ghosts.instanceMatrix.count < n) {
       const bigger = markerMesh(ghosts.geometry, ghostMat, Math.max(n, 2 * ghosts.instanceMatrix.count), 0);
       bigger.layers.mask = ghosts.layers.mask;
@@ -314,8 +326,9 @@ export function createObjects(scene) {
     const kept = markerSamples(xyz, 0.5 * r, unreached);
     const n = kept ? kept.length : all;
     let mesh = markers[name];
+    mesh.geometry = markerGeometry(n);
     if (mesh.instanceMatrix.count < n) {
-      const bigger = markerMesh(markerGeo, markerMat, Math.max(n, 2 * mesh.instanceMatrix.count), 0);
+      const bigger = markerMesh(mesh.geometry, markerMat, Math.max(n, 2 * mesh.instanceMatrix.count), 0);
       bigger.layers.mask = mesh.layers.mask;
       bigger.visible = mesh.visible;
       scene.add(bigger);

@@ -337,6 +337,7 @@ export function createViews(
     });
     stats[mode]++;
     shown = { version, mode };
+    if (mode === 'full') comp.warmPlayback(MASKS); // once, after the first full frame
   }
 
   /** Compile the scene's and the compositor's shaders without waiting for them (the first
