@@ -16,7 +16,7 @@ import {
   recordShownFrames,
   PRESET_DIR,
 } from './harness.mjs';
-import { markerSamples, MAX_MARKERS } from '../../web/src/objects.js';
+import { markerSamples, markerGeometry, MAX_MARKERS } from '../../web/src/objects.js';
 
 let page, errors;
 useBrowser((s) => ({ page, errors } = s), {
@@ -59,6 +59,18 @@ test('markers: every sample within the gap of a marker, each flag change kept, t
     assert.ok(d < gap + 1e-12, `sample ${i} is ${d} from the marker before it`);
   }
   assert.equal(markerSamples(xyz.subarray(0, 3000), gap), null, 'a short sequence keeps every marker');
+});
+
+test('markers: round spheres for a few, at most 100,000 triangles a view for any number', () => {
+  // Software WebGL pays per triangle: 4000 spheres of 288 triangles kept a frame near a second.
+  const triangles = (g) => (g.index ? g.index.count : g.attributes.position.count) / 3;
+  assert.ok(triangles(markerGeometry(1)) >= 200, 'a few markers are round spheres');
+  assert.equal(markerGeometry(300), markerGeometry(1), 'up to 300 markers, the round spheres');
+  for (const n of [301, 1000, 1001, 2000, MAX_MARKERS]) {
+    const t = triangles(markerGeometry(n));
+    assert.ok(t * n <= 100000, `${n} markers of ${t} triangles`);
+    assert.ok(t >= 20, `${n} markers of ${t} triangles: still a solid`);
+  }
 });
 
 test('a long compute shows its time and Cancel; Cancel keeps the scene drawn and its fields', async () => {

@@ -49,7 +49,7 @@ export const MAX_MARKERS = 4000;
  * `flag` differs, e.g. an unreached target) — spheres of radius 2·gap that close overlap into the
  * same tube on screen — and if that still leaves more than MAX_MARKERS, the gap is widened.
  * Found by the soak and measured (bench/heavy.mjs): 100,001 samples drew 4000 spheres per view,
- * 1.3 million triangles that kept software WebGL busy for seconds per frame. */
+ * 1.15 million triangles that kept software WebGL busy for seconds per frame. */
 export function markerSamples(xyz, gap, flag = null) {
   const all = xyz.length / 3;
   if (all <= ALL_MARKERS) return null; // every sample
@@ -136,14 +136,14 @@ function emptyGeometry(...names) {
 }
 
 /** Marker spheres coarser as there are more of them: a long sequence's markers are a few
- * pixels across, and software WebGL pays per triangle (4000 spheres of 320 triangles a view
+ * pixels across, and software WebGL pays per triangle (4000 spheres of 288 triangles a view
  * kept a frame of the 100,001-frame scene near a second: bench/heavy.mjs). */
 const MARKER_LODS = [
-  [300, new THREE.SphereGeometry(1, 16, 10)], // up to 300 markers: 320 triangles each
+  [300, new THREE.SphereGeometry(1, 16, 10)], // up to 300 markers: 288 triangles each
   [1000, new THREE.SphereGeometry(1, 8, 6)], // up to 1000: 80
   [Infinity, new THREE.IcosahedronGeometry(1, 0)], // more: 20
 ];
-const markerGeometry = (n) => MARKER_LODS.find(([most]) => n <= most)[1];
+export const markerGeometry = (n) => MARKER_LODS.find(([most]) => n <= most)[1];
 
 function markerMesh(geometry, material, capacity, layer) {
   const mesh = new THREE.InstancedMesh(geometry, material, capacity);
