@@ -11,6 +11,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { launch, startServer } from '../tests/e2e/harness.mjs';
+import { rafProbe } from './probe.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const log = (...a) => console.error('bench:', ...a);
@@ -35,24 +36,18 @@ function fluidProbe() {
   const P = (window.__vcFluid = { recording: false, frames: [], firstRaf: null });
   // main.js records its per-frame measures ('velocurve:frame') only under a benchmark's probe.
   window.__vcProbe ??= {};
-  const raf = window.requestAnimationFrame.bind(window);
-  window.requestAnimationFrame = (cb) =>
-    raf((t) => {
-      const s = performance.now();
-      try {
-        cb(t);
-      } finally {
-        if (P.recording) {
-          const frame = Number(document.querySelector('[data-tl="slider"]')?.value ?? -1);
-          P.frames.push([t, performance.now() - s, frame, Number(document.body.dataset.revision)]);
-        }
-      }
-    });
+  // bench/probe.mjs rafProbe, installed before this.
+  window.__vcRafHooks.push((t, s, e) => {
+    if (!P.recording) return;
+    const frame = Number(document.querySelector('[data-tl="slider"]')?.value ?? -1);
+    P.frames.push([t, e - s, frame, Number(document.body.dataset.revision)]);
+  });
 }
 
 async function newPage(browser, viewport, init = []) {
   const context = await browser.newContext({ viewport, deviceScaleFactor: 1 });
   const page = await context.newPage();
+  await page.addInitScript(rafProbe);
   await page.addInitScript(fluidProbe);
   for (const s of init) await page.addInitScript(s);
   const errors = [];

@@ -34,6 +34,7 @@ import zlib from 'node:zlib';
 import { fileURLToPath } from 'node:url';
 import { launch, startServer } from '../tests/e2e/harness.mjs';
 import { pageFluid, fluidBudgets, fluidLines, FLUID_BUDGETS } from './fluid.mjs';
+import { rafProbe } from './probe.mjs';
 import { measureHeavy } from './heavy.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
@@ -177,7 +178,7 @@ function buildPage({ minify = true } = {}) {
   return { dir, built: true };
 }
 
-/** Installed before the page's scripts: times every requestAnimationFrame callback, notes when
+/** Installed before the page's scripts, after rafProbe: times every requestAnimationFrame callback, notes when
  * body[data-ready] becomes "true" and the end of the next frame, and collects long tasks. */
 function probe() {
   const P = (window.__vcProbe = {
@@ -187,21 +188,14 @@ function probe() {
     longTasks: [],
     recording: false,
   });
-  const raf = window.requestAnimationFrame.bind(window);
-  window.requestAnimationFrame = (cb) =>
-    raf((t) => {
-      const s = performance.now();
-      try {
-        cb(t);
-      } finally {
-        const e = performance.now();
-        if (P.recording) P.frames.push([t, e - s]);
-        if (P.readyAt !== null && P.firstFrameAt === null) {
-          P.firstFrameStart = s;
-          P.firstFrameAt = e;
-        }
-      }
-    });
+  // bench/probe.mjs rafProbe, installed before this.
+  window.__vcRafHooks.push((t, s, e) => {
+    if (P.recording) P.frames.push([t, e - s]);
+    if (P.readyAt !== null && P.firstFrameAt === null) {
+      P.firstFrameStart = s;
+      P.firstFrameAt = e;
+    }
+  });
   const mo = new MutationObserver(() => {
     if (P.readyAt === null && document.body?.dataset.ready === 'true') {
       P.readyAt = performance.now();
@@ -285,6 +279,7 @@ async function pageNumbers(browser) {
     for (let i = 0; i < loads; i++) {
       const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
       const page = await context.newPage();
+      await page.addInitScript(rafProbe);
       await page.addInitScript(probe);
       const errors = [];
       page.on('pageerror', (e) => errors.push(String(e)));
