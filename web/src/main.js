@@ -11,7 +11,7 @@ import { createClient } from './client.js';
 import { createViews, LAYER_LINEAR, LAYER_VELOCITY } from './views.js';
 import { createObjects, COLORS } from './objects.js';
 import { createArm } from './arm.js';
-import { layout, setLayout } from './layout.js';
+import { setLayout } from './layout.js';
 import { createOverlay } from './overlay.js';
 import { createSpeedEditor } from './speedEditor.js';
 import { createPlots } from './plots.js';
