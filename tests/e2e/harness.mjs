@@ -147,15 +147,18 @@ export function pageState(page) {
   return page.evaluate(() => window.__velocurve.state);
 }
 
-/** From now on, record every frame the timeline shows with the time it was shown at, as
- * [frame, performance.now()] in window.__shown (the readout changes in the timeline's tick). */
+/** From now on, record every frame the timeline shows with the time of the animation frame
+ * that showed it, as [frame, ms] in window.__shown (the readout changes in the timeline's tick,
+ * inside an animation frame: document.timeline.currentTime is that frame's time, the clock the
+ * timeline keeps; the observer itself runs after the frame's drawing, which a slow frame of
+ * software WebGL delays by a few hundred milliseconds now and then). */
 export function recordShownFrames(page) {
   return page.evaluate(() => {
     window.__shown = [];
     const el = document.querySelector('[data-tl=readout]');
     new MutationObserver(() => {
       const m = /^frame\s+(\d+)/.exec(el.textContent);
-      if (m) window.__shown.push([Number(m[1]), performance.now()]);
+      if (m) window.__shown.push([Number(m[1]), document.timeline.currentTime ?? performance.now()]);
     }).observe(el, { childList: true, characterData: true, subtree: true });
   });
 }
