@@ -527,6 +527,25 @@ void main() {
     renderer.compile(quads, ortho);
     const glass = allMasks.reduce((m, x) => m | x.glass, 0);
     withPeelMaterials({ ranks: new Map() }, glass, () => renderer.compile(scene, camera));
+    // The quads' first use (three.js then asks WebGL for the program's uniforms, a call that
+    // waits for the GPU process to finish all it was given) half a second later, on one pixel:
+    // made by the first composite, it waited 350 ms behind the frames queued before it (the
+    // 100,001-frame scene's first Play, bench/heavy.mjs profiled from the click).
+    setTimeout(() => {
+      const v = views[0];
+      if (!v) return;
+      const M = rtOf(v, 'M', { samples: 4, depth: true });
+      M.scissor.set(0, 0, 1, 1);
+      M.scissorTest = true;
+      renderer.setRenderTarget(M);
+      fillMat.uniforms.tDepth.value = null;
+      drawQuad(fillMat);
+      renderer.setRenderTarget(null);
+      renderer.setViewport(0, 0, 1, 1);
+      renderer.setScissor(0, 0, 1, 1);
+      compMat.uniforms.tM.value = null; // nothing covered: every fragment is discarded
+      drawQuad(compMat);
+    }, 500);
   }
 
   return {
