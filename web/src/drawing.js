@@ -1,6 +1,7 @@
 // What main.js needs to draw a bundle, apart from the page's parts it composes: running the
 // drawing in stages (no long task), and the pure functions of a bundle that say what to show —
 // the status line, the box warning, the markers' size, the points the camera frames.
+import * as THREE from 'three';
 import { layout } from './layout.js';
 import { countUnreached, records } from './records.js';
 
@@ -99,15 +100,8 @@ export function framingPoints(b) {
 
 /** The diagonal of the bounding box of flat xyz arrays (0 for none). */
 function diagonal(list) {
-  let [x0, y0, z0, x1, y1, z1] = [Infinity, Infinity, Infinity, -Infinity, -Infinity, -Infinity];
-  for (const a of list)
-    for (let i = 0; i + 2 < a.length; i += 3) {
-      x0 = Math.min(x0, a[i]);
-      x1 = Math.max(x1, a[i]);
-      y0 = Math.min(y0, a[i + 1]);
-      y1 = Math.max(y1, a[i + 1]);
-      z0 = Math.min(z0, a[i + 2]);
-      z1 = Math.max(z1, a[i + 2]);
-    }
-  return x0 > x1 ? 0 : Math.hypot(x1 - x0, y1 - y0, z1 - z0);
+  const box = new THREE.Box3();
+  const v = new THREE.Vector3();
+  for (const a of list) for (let i = 0; i + 2 < a.length; i += 3) box.expandByPoint(v.fromArray(a, i));
+  return box.isEmpty() ? 0 : box.getSize(v).length();
 }

@@ -51,6 +51,7 @@ export function createLayeredCanvas(canvas, draw) {
   }
   let overlay = null;
   const cursors = [];
+  const written = []; // per cursor, the style values last written to it
   let used = 0;
   const place = {
     /** A vertical cursor line at x (in f's units) across f's plot rectangle. */
@@ -62,11 +63,12 @@ export function createLayeredCanvas(canvas, draw) {
         el.setAttribute('aria-hidden', 'true');
         host.append(el);
         cursors.push(el);
+        written.push({});
       }
+      const last = written[used];
       used++;
       const px = Math.round(f.px(x));
       // Only what changed is written: a cursor moves in every frame of playback.
-      const last = (el.written ??= {});
       const set = (key, value) => {
         if (last[key] !== value) el.style[key] = last[key] = value;
       };

@@ -36,11 +36,18 @@ pub enum Method {
     TaylorProjected = 2,
 }
 
-/// [`Limit`]'s numbers are [`LimitKind`]'s.
+/// [`Limit`]'s numbers are [`LimitKind`]'s, every one (a wasm-bindgen enum must be declared
+/// here; this keeps the two from drifting apart).
 const _: () = {
+    assert!(Limit::Speed as u8 == LimitKind::Speed as u8);
+    assert!(Limit::TangentialAcceleration as u8 == LimitKind::TangentialAcceleration as u8);
+    assert!(Limit::NormalAcceleration as u8 == LimitKind::NormalAcceleration as u8);
+    assert!(Limit::Acceleration as u8 == LimitKind::Acceleration as u8);
     assert!(Limit::Jerk as u8 == LimitKind::Jerk as u8);
-    assert!(Limit::JointAcceleration as u8 == LimitKind::JointAcceleration as u8);
     assert!(Limit::AxisSpeed as u8 == LimitKind::AxisSpeed as u8);
+    assert!(Limit::AxisAcceleration as u8 == LimitKind::AxisAcceleration as u8);
+    assert!(Limit::JointSpeed as u8 == LimitKind::JointSpeed as u8);
+    assert!(Limit::JointAcceleration as u8 == LimitKind::JointAcceleration as u8);
 };
 
 impl From<CoreMethod> for Method {
