@@ -173,6 +173,13 @@ export async function drag(browser, url, viewport, seconds = 3) {
     await page.goto(url);
     await page.waitForSelector('body[data-ready="true"]', { timeout: 120000 });
     await page.waitForFunction(() => document.body.dataset.busy === 'false', null, { timeout: 120000 });
+    // On a page at rest, as playback is measured: the static layer's build steps (idle frames,
+    // a second after the first frame) would otherwise run into the first part of the drag.
+    await page
+      .waitForFunction(() => !window.__velocurveRender || window.__velocurveRender.stats.cacheReady, null, {
+        timeout: 60000,
+      })
+      .catch(() => {});
     await page.waitForTimeout(500);
     const rev0 = Number(await page.evaluate(() => document.body.dataset.revision));
     const r0 = await page.evaluate(

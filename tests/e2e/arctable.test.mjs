@@ -14,6 +14,7 @@ import {
   editAndWait,
   presetNames,
   shotPath,
+  shareUrl,
 } from './harness.mjs';
 
 let server, browser;
@@ -66,7 +67,7 @@ test('three.js arc table on the circle: on the curve, off in time, exact ghosts,
   assert.equal(again.view.method, ARC);
   assert.deepEqual(again.arc, st.arc);
   assert.equal(await page.getByLabel('Method').inputValue(), ARC);
-  const visitor = await openPage(browser, page.url());
+  const visitor = await openPage(browser, await shareUrl(page));
   await visitor.page.waitForFunction(() => document.body.dataset.busy === 'false');
   assert.deepEqual((await pageState(visitor.page)).arc, st.arc, 'a share link keeps the page method');
   await visitor.page.close();

@@ -7,7 +7,15 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { openPage, pageState, choosePreset, useBrowser, editAndWait, importFile } from './harness.mjs';
+import {
+  openPage,
+  pageState,
+  choosePreset,
+  useBrowser,
+  editAndWait,
+  importFile,
+  shareUrl,
+} from './harness.mjs';
 
 const BAD = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../fixtures/bad');
 
@@ -216,7 +224,7 @@ test('a share link and a reload keep the camera, the frame and the display setti
   assert.equal(want.frame, 17);
   assert.equal(want.display.surfaceG, false);
   await page.getByRole('button', { name: 'Copy share link' }).click();
-  const url = page.url();
+  const url = await shareUrl(page);
   for (const other of [await openPage(browser, url), { page: null }]) {
     const p = other.page ?? page;
     if (!other.page) {

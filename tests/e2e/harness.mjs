@@ -143,6 +143,13 @@ export async function importFile(page, file) {
   await chooser.setFiles(file);
 }
 
+/** The page's URL once its share link is written (main.js writes it at most every LINK_MS while
+ * edits come in quick succession): what a user copying it from the address bar gets. */
+export async function shareUrl(page) {
+  await page.waitForFunction(() => !window.__velocurve.summary.linkPending, null, { timeout: 10000 });
+  return page.url();
+}
+
 export function pageState(page) {
   return page.evaluate(() => window.__velocurve.state);
 }

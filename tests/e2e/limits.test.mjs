@@ -12,6 +12,7 @@ import {
   editAndWait,
   waitForRecompute,
   revision,
+  shareUrl,
 } from './harness.mjs';
 
 let server, browser;
@@ -62,7 +63,7 @@ test('limits → violations drawn; Fastest within limits → none, closed-form d
 
   // The fitted profile survives a share link.
   await page.getByRole('button', { name: 'Copy share link' }).click();
-  const visitor = await openPage(browser, page.url());
+  const visitor = await openPage(browser, await shareUrl(page));
   const v = await pageState(visitor.page);
   assert.deepEqual(v.scene.speed, st.scene.speed, 'the fitted knots');
   assert.equal(v.scene.duration, st.scene.duration);

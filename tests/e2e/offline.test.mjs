@@ -4,7 +4,7 @@
 // manifest is linked and names the icons.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, launch, pageState } from './harness.mjs';
+import { startServer, launch, pageState, shareUrl } from './harness.mjs';
 
 test('after a first visit the page loads and plays with the server stopped', async () => {
   const server = await startServer();
@@ -42,7 +42,7 @@ test('after a first visit the page loads and plays with the server stopped', asy
     });
     assert.equal(manifest.short_name, 'velocurve');
     assert.ok(manifest.icons.some((i) => i.sizes === '512x512'));
-    const url = page.url();
+    const url = await shareUrl(page);
 
     await server.close();
     await assert.rejects(fetch(server.url), 'the server is stopped');

@@ -6,7 +6,16 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { openPage, pageState, choosePreset, useBrowser, editAndWait, shotPath, ROOT } from './harness.mjs';
+import {
+  openPage,
+  pageState,
+  choosePreset,
+  useBrowser,
+  editAndWait,
+  shotPath,
+  ROOT,
+  shareUrl,
+} from './harness.mjs';
 
 let server, browser;
 useBrowser((s) => ({ server, browser } = s));
@@ -97,7 +106,7 @@ test('the preset select shows the preset shown, Custom scene once edited, and af
   await page.reload();
   await page.waitForSelector('body[data-ready="true"]');
   assert.equal(await sel.inputValue(), 'viviani', 'after a reload');
-  const url = page.url();
+  const url = await shareUrl(page);
   const visitor = await openPage(browser, url);
   assert.equal(
     await visitor.page.getByLabel('Preset', { exact: true }).inputValue(),

@@ -32,6 +32,7 @@ test('a recompute is one solve call; meshes and trace follow their keys', async 
   );
   checkCounted(st, 'parameter edit');
   assert.equal(st.calls.meshes, 1, 'the surfaces changed: meshed once');
+  assert.equal(st.calls.coarseMeshes, 1, 'and the coarse meshes drawn while dragging, once');
   assert.equal(st.stats[5], 0, 'the curve changed: traced again');
   assert.ok(st.stats[4] > 0);
 
@@ -40,6 +41,7 @@ test('a recompute is one solve call; meshes and trace follow their keys', async 
   checkCounted(st, 'method edit');
   assert.ok(st.stats[3] > 0, 'eq. (10) steps counted');
   assert.equal(st.calls.meshes, 0, 'mesh key unchanged: no meshing call');
+  assert.equal(st.calls.coarseMeshes, 0, 'nor a coarse one');
   assert.equal(st.stats[5], 1, 'trace key unchanged: the trace is reused');
   assert.equal(st.stats[4], 0);
   assert.deepEqual(errors, []);

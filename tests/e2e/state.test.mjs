@@ -16,6 +16,7 @@ import {
   useBrowser,
   editAndWait,
   importFile,
+  shareUrl,
 } from './harness.mjs';
 
 let server, browser;
@@ -35,7 +36,7 @@ test('a reload, and a new visitor with the link, get the scene back from the URL
   const { page } = await openPage(browser, server.url);
   await choosePreset(page, 'sphere-plane');
   const st = await edit(page, () => page.getByLabel('q(x, y, z)', { exact: true }).fill('z - 0.3'));
-  const url = page.url();
+  const url = await shareUrl(page);
   assert.match(
     url,
     /#scene=[A-Za-z0-9_-]+(&view=[A-Za-z0-9_-]+)?$/,
@@ -55,6 +56,48 @@ test('a reload, and a new visitor with the link, get the scene back from the URL
   assert.deepEqual(v.scene, st.scene);
   assert.deepEqual(v.velocity, st.velocity);
   assert.deepEqual(visitor.errors, []);
+  await visitor.page.close();
+  await page.close();
+});
+
+test('a reload in the middle of a drag, before the lagging link is written, keeps the newest scene', async () => {
+  const { page } = await openPage(browser, server.url);
+  await choosePreset(page, 'sphere-plane');
+  const r = page.getByLabel('r', { exact: true });
+  const set = (v) =>
+    r.evaluate((el, v) => {
+      el.value = String(v);
+      el.dispatchEvent(new Event('input', { bubbles: true }));
+    }, v);
+  // Values in quick succession, as a drag delivers them, until a link write waits (the link is
+  // written at once after a pause, then at most every LINK_MS).
+  let st = null;
+  let linked = null;
+  for (let i = 1; i <= 20 && !linked?.pending; i++) {
+    st = await edit(page, () => set(1 + 0.01 * i));
+    linked = await page.evaluate(() => ({
+      pending: window.__velocurve.summary.linkPending,
+      r: JSON.parse(
+        atob(
+          location.hash
+            .match(/scene=([^&]+)/)[1]
+            .replace(/-/g, '+')
+            .replace(/_/g, '/'),
+        ),
+      ).params.r,
+    }));
+  }
+  assert.ok(
+    linked.pending && linked.r !== st.scene.params.r,
+    `the link lags the drag (r ${linked.r} in the URL)`,
+  );
+  await page.reload();
+  await page.waitForSelector('body[data-ready="true"]');
+  assert.deepEqual((await pageState(page)).scene, st.scene, 'the reload shows the newest scene');
+  assert.equal(Number(await r.inputValue()), st.scene.params.r);
+  // Once written, the link holds the newest scene for a new visitor too.
+  const visitor = await openPage(browser, await shareUrl(page));
+  assert.deepEqual((await pageState(visitor.page)).scene, st.scene);
   await visitor.page.close();
   await page.close();
 });

@@ -251,12 +251,29 @@ export function createCompositor(renderer, scene, camera) {
     // faces): half their triangles, a slightly different blend where a surface overlaps itself.
     const glass = glassObjects(m.glass).filter((o) => !o.material.forceSinglePass);
     for (const o of glass) o.material.forceSinglePass = true;
+    // Objects with a coarser geometry for fast frames (userData.fastGeometry: the surfaces'
+    // coarse meshes, coarser marker spheres) draw it: software WebGL pays per triangle (a fast
+    // frame of the default scene: 72,000 triangles, 70 ms at a third of the resolution).
+    const swapped = fastObjects(m.full);
+    for (const o of swapped) [o.geometry, o.userData.fastGeometry] = [o.userData.fastGeometry, o.geometry];
     try {
       renderInto(rt, m.full);
     } finally {
       for (const o of glass) o.material.forceSinglePass = false;
+      for (const o of swapped) [o.geometry, o.userData.fastGeometry] = [o.userData.fastGeometry, o.geometry];
     }
     toCanvas(rt, r);
+  }
+
+  /** The visible objects under `mask` that have a fast geometry. */
+  function fastObjects(mask) {
+    const out = [];
+    const test = new THREE.Layers();
+    test.mask = mask;
+    scene.traverseVisible((o) => {
+      if (o.userData.fastGeometry && o.layers.test(test)) out.push(o);
+    });
+    return out;
   }
 
   // ---- the static cache ----------------------------------------------------------------------

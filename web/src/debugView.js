@@ -50,6 +50,8 @@ export function installDebugView(get) {
           knots: editor.knotClientPositions(),
           wasmMemory: current?.memory ?? 0,
           workerRestarts: client.restarts,
+          // The share link in the URL lags a drag by up to main.js LINK_MS.
+          linkPending: get().linkPending(),
         };
       },
       /** Fault injection (client.js), only when the page was opened with test hooks. */

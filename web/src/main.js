@@ -21,7 +21,16 @@ import { createSession } from './session.js';
 import { createLimits } from './limits.js';
 import { numberOrText } from './fields.js';
 import { PRESETS, DEFAULT_PRESET, presetScene } from './presets.js';
-import { readHash, writeHash, loadSaved, saveView, sceneText, setStorage } from './state.js';
+import {
+  readHash,
+  writeHash,
+  loadSaved,
+  saveView,
+  saveNewest,
+  newestOfTab,
+  sceneText,
+  setStorage,
+} from './state.js';
 import { wireExports, notice } from './exports.js';
 import { installDebugView } from './debugView.js';
 import { PAGE_METHOD } from './panel.js';
@@ -217,6 +226,35 @@ async function main() {
     // (a timer must never overwrite a link the user has just pasted).
     viewTimer = setTimeout(() => session.valid && saveView(viewState()), 250);
   }
+  // The share link and the saved view follow every drawn scene: at once after a pause, at most
+  // every LINK_MS while scenes come in quick succession (a slider drag). Each history.replaceState
+  // of the hash cost the browser process 18 ms of a drag frame (bench/fluid.mjs drag: 38-44 → 49-50
+  // frames in 4 s without it). A reload in between still gets the newest scene: the tab keeps it
+  // with the links it wrote (state.js saveNewest, newestOfTab; start).
+  const LINK_MS = 500;
+  let linkTimer = 0;
+  let linkAt = -Infinity;
+  function writeLink() {
+    clearTimeout(linkTimer);
+    linkTimer = 0;
+    linkAt = performance.now();
+    if (!session.valid) return;
+    const v = viewState();
+    writeHash(session.valid, v);
+    saveView(v);
+  }
+  function linkSoon() {
+    const wait = linkAt + LINK_MS - performance.now();
+    if (wait <= 0 && !linkTimer) writeLink();
+    else if (!linkTimer) linkTimer = setTimeout(writeLink, Math.max(0, wait));
+  }
+  // A link the user navigated to (a hash-only change) is not overwritten by a pending write.
+  // Nothing is written when the page is left: a reload has taken the URL by then (and a write
+  // in pagehide would make the saved link differ from the one reloaded).
+  window.addEventListener('hashchange', () => {
+    clearTimeout(linkTimer);
+    linkTimer = 0;
+  });
   views.controls.addEventListener('end', saveViewSoon);
   $('gl').addEventListener('keyup', saveViewSoon);
 
@@ -327,11 +365,8 @@ async function main() {
         timeline.showTiming(session.draft.fps, session.draft.duration);
         drawing = false; // onFrame waits while a bundle is drawn: this is the stage that shows it
         onFrame(timeline.frame);
-        // The share link and the saved view follow every drawn scene at once (a reload right
-        // after an edit keeps it).
-        const v = viewState();
-        writeHash(session.valid, v);
-        saveView(v);
+        saveNewest(session.valid, viewState());
+        linkSoon();
         events.dispatchEvent(new Event('drawn'));
       },
     ];
@@ -344,7 +379,7 @@ async function main() {
     b.closed = current?.closed ?? [];
     current = b;
     if (b.meshes) {
-      b.meshes.forEach((m, i) => objects.setSurface(i, m.positions, m.normals, m.indices));
+      b.meshes.forEach((m, i) => objects.setSurface(i, m.positions, m.normals, m.indices, m.coarse));
       drawn.meshKey = b.meshKey;
     }
     if (b.trace) {
@@ -496,7 +531,17 @@ async function main() {
   });
 
   // ---- read-only view for tests and tooling (debugView.js) ----------------------------------
-  installDebugView(() => ({ session, client, timeline, editor, current, preset, viewState, views }));
+  installDebugView(() => ({
+    session,
+    client,
+    timeline,
+    editor,
+    current,
+    preset,
+    viewState,
+    views,
+    linkPending: () => linkTimer !== 0,
+  }));
 
   // ---- start-up: the hash, else the last saved scene, else the default preset -----------------
   async function start() {
@@ -504,11 +549,15 @@ async function main() {
     const saved = loadSaved();
     let res;
     let view = null;
-    if (fromHash?.scene) {
-      res = await session.load(fromHash.scene, { reframe: true });
+    // A reload of a link this tab wrote: the tab's newest scene and view (the link follows a
+    // drag at most every LINK_MS).
+    const newest = fromHash?.scene ? newestOfTab() : null;
+    const linked = newest ? { scene: newest.scene, view: newest.view ?? fromHash.view } : fromHash;
+    if (linked?.scene) {
+      res = await session.load(linked.scene, { reframe: true });
       // The link's view, or this browser's newer one when the link is the scene it saved.
-      const mine = saved.scene && sceneText(saved.scene) === sceneText(fromHash.scene);
-      view = mine && saved.view ? saved.view : fromHash.view;
+      const mine = saved.scene && sceneText(saved.scene) === sceneText(linked.scene);
+      view = mine && saved.view ? saved.view : linked.view;
       if (res.error !== undefined) {
         notice(`This share link's scene is not valid (${res.error}); showing your last saved scene instead.`);
         res = null;
@@ -552,12 +601,13 @@ async function main() {
     // Performance marks read by the benchmark (bench/page.mjs, bench/fluid.mjs): the first rendered
     // frame, and the main-thread time of every animation frame — the per-frame measures only when
     // the benchmark's probe is installed (window.__vcProbe, before the page's scripts): otherwise a
-    // long session would keep one entry per frame for ever. The render paths' counters and a way
-    // to draw by one path (bench/fluid.mjs, bench/screens.mjs).
+    // long session would keep one entry per frame for ever. The render paths' counters, a way
+    // to draw by one path (bench/fluid.mjs, bench/screens.mjs) and the views (for such tools).
     window.__velocurveRender = {
       stats: views.stats,
       drawAs: views.drawAs,
       setFrame: (n) => timeline.setFrame(n),
+      views,
     };
     let first = true;
     const measured = Boolean(window.__vcProbe);

@@ -144,6 +144,9 @@ const MARKER_LODS = [
   [Infinity, new THREE.IcosahedronGeometry(1, 0)], // more: 20
 ];
 export const markerGeometry = (n) => MARKER_LODS.find(([most]) => n <= most)[1];
+/** The next coarser level for fast frames (compositor.js fast: userData.fastGeometry). */
+const fastMarkerGeometry = (n) =>
+  MARKER_LODS[Math.min(MARKER_LODS.findIndex(([most]) => n <= most) + 1, 2)][1];
 
 function markerMesh(geometry, material, capacity, layer) {
   const mesh = new THREE.InstancedMesh(geometry, material, capacity);
@@ -164,6 +167,9 @@ export function createObjects(scene) {
     scene.add(m);
     return m;
   });
+
+  // Holders of the surfaces' coarse geometries (fillGeometry replaces a holder's geometry).
+  const coarseSurfaces = surfaces.map(() => ({ geometry: emptyGeometry('position', 'normal') }));
 
   const curves = new THREE.Group();
   scene.add(curves);
@@ -222,6 +228,7 @@ export function createObjects(scene) {
     const kept = xyz ? markerSamples(xyz, 0.5 * r) : null;
     const n = kept ? kept.length : xyz ? xyz.length / 3 : 0;
     ghosts.geometry = n > MARKER_LODS[0][0] ? markerGeometry(n) : ghostGeo;
+    ghosts.userData.fastGeometry = fastMarkerGeometry(n);
     if (ghosts.instanceMatrix.count < n) {
       const bigger = markerMesh(ghosts.geometry, ghostMat, Math.max(n, 2 * ghosts.instanceMatrix.count), 0);
       bigger.layers.mask = ghosts.layers.mask;
@@ -254,9 +261,18 @@ export function createObjects(scene) {
   );
   scene.add(start);
 
-  /** Replace surface `i`'s triangles with flat buffers from the core. */
-  function setSurface(i, positions, normals, indices) {
+  /** Replace surface `i`'s triangles with flat buffers from the core, and its coarse mesh
+   * (`coarse`: {positions, normals, indices}, drawn by fast frames) when given. */
+  function setSurface(i, positions, normals, indices, coarse = null) {
     fillGeometry(surfaces[i], { position: [positions, 3], normal: [normals, 3] }, indices);
+    if (coarse) {
+      fillGeometry(
+        coarseSurfaces[i],
+        { position: [coarse.positions, 3], normal: [coarse.normals, 3] },
+        coarse.indices,
+      );
+      surfaces[i].userData.fastGeometry = coarseSurfaces[i].geometry;
+    } else delete surfaces[i].userData.fastGeometry;
   }
 
   /** Draw curve components (Float64Array xyz each); component `active` highlighted. */
@@ -336,6 +352,7 @@ export function createObjects(scene) {
       mesh.dispose();
       markers[name] = mesh = bigger;
     }
+    mesh.userData.fastGeometry = fastMarkerGeometry(n);
     const s = seq[name];
     s.xyz = xyz;
     s.unreached = unreached;

@@ -3,7 +3,9 @@
 // the user's draft, which may hold an expression that does not parse yet, and the view). The
 // view is what is not part of the scene file: the camera, the current frame, the display
 // settings, the preset shown and which of box and arm the user set (see main.js viewState).
-// Nothing here ever clears localStorage; in embed mode (setStorage(false)) nothing touches it.
+// Per tab (sessionStorage): the links it wrote last and its newest scene, for a reload while the
+// link lags a drag (writeHash). Nothing here ever clears localStorage; in embed mode
+// (setStorage(false)) nothing touches either storage.
 
 const KEY = 'velocurve:v1';
 const HASH_KEY = 'scene';
@@ -62,10 +64,51 @@ export function readHash(hash = location.hash) {
   }
 }
 
-/** Put a scene (and a view) in the URL without adding a history entry. */
+/** Put a scene (and a view) in the URL without adding a history entry. The tab remembers the
+ * last links it wrote (tabLinks): main.js writes the link at most every LINK_MS while a drag goes
+ * on, and a reload of one of them takes the tab's newest scene instead (newestOfTab). */
 export function writeHash(scene, view = null) {
   const h = hashFor(scene, view);
   if (location.hash !== h) history.replaceState(null, '', h);
+  const tab = readTab();
+  if (tab.links.at(-1) !== h) writeTab({ ...tab, links: [...tab.links, h].slice(-TAB_LINKS) });
+}
+
+// Per tab (sessionStorage survives a reload, not a new tab or visitor): the last links written
+// and the newest scene drawn with its view. A write of the link can land after a reload has
+// taken the URL (a timer firing as the page unloads), hence more than one link.
+const TAB_KEY = 'velocurve:tab';
+const TAB_LINKS = 4;
+function readTab() {
+  if (!storage) return { links: [] };
+  try {
+    const v = JSON.parse(sessionStorage.getItem(TAB_KEY) ?? 'null');
+    return v && typeof v === 'object' && Array.isArray(v.links) ? v : { links: [] };
+  } catch {
+    return { links: [] };
+  }
+}
+function writeTab(v) {
+  if (!storage) return;
+  try {
+    sessionStorage.setItem(TAB_KEY, JSON.stringify(v));
+  } catch {
+    // storage full or disabled: the link itself still holds a scene
+  }
+}
+
+/** Remember the scene this tab drew last (and its view): what a reload of one of the tab's own
+ * links shows. */
+export function saveNewest(scene, view) {
+  writeTab({ ...readTab(), scene, view });
+}
+
+/** The tab's newest {scene, view} when `hash` is a link this tab wrote (a reload), else null. */
+export function newestOfTab(hash = location.hash) {
+  const tab = readTab();
+  return tab.links.includes(hash) && tab.scene && typeof tab.scene === 'object'
+    ? { scene: tab.scene, view: tab.view && typeof tab.view === 'object' ? tab.view : null }
+    : null;
 }
 
 /** False in embed mode: an embedded page neither reads nor writes this browser's saved scene. */

@@ -65,8 +65,9 @@ const METHOD_NAMES = {
 };
 
 /** Calls into the core during the current compute, counted (sent with the bundle): one
- * `solve`, `meshes` only when the mesh key changed, and getters of the results. */
-let calls = { solve: 0, meshes: 0, getters: 0 };
+ * `solve`, `meshes` and `coarseMeshes` only when the mesh key changed, and getters of the
+ * results. */
+let calls = { solve: 0, meshes: 0, coarseMeshes: 0, getters: 0 };
 
 /** `obj` with every method call and property read counted in `calls` (methods of the handle
  * by name, everything read from a result as a getter). */
@@ -176,18 +177,18 @@ function sequence(b, seq) {
 }
 
 function compute(core, { sceneJson, have }) {
-  calls = { solve: 0, meshes: 0, getters: 0 };
+  calls = { solve: 0, meshes: 0, coarseMeshes: 0, getters: 0 };
   const b = solve(core, sceneJson);
   const meshKey = b.meshKey;
   let meshes = null;
   if (have?.meshKey !== meshKey) {
+    // The scene's meshes and the coarse ones drawn while the user drags (lib.rs coarseMeshes).
     const m = core.meshes();
-    meshes = [SurfaceId.G, SurfaceId.Q].map((w) => ({
-      positions: m.positions(w),
-      normals: m.normals(w),
-      indices: m.indices(w),
-    }));
+    const c = core.coarseMeshes();
+    const flat = (h, w) => ({ positions: h.positions(w), normals: h.normals(w), indices: h.indices(w) });
+    meshes = [SurfaceId.G, SurfaceId.Q].map((w) => ({ ...flat(m, w), coarse: flat(c, w) }));
     m.free();
+    c.free();
   }
   const traceKey = b.traceKey;
   let trace = null;

@@ -71,6 +71,7 @@ pub struct Velocurve {
     last: Option<Rc<Solution>>,
     mesher: Mesher,
     meshes: Option<(u64, Rc<[Mesh; 2]>)>,
+    coarse: Option<(u64, Rc<[Mesh; 2]>)>,
 }
 
 impl Default for Velocurve {
@@ -90,7 +91,7 @@ impl Velocurve {
         // A panic is a bug: in debug builds, report it on the console with its message.
         #[cfg(debug_assertions)]
         console_error_panic_hook::set_once();
-        Velocurve { last: None, mesher: Mesher::default(), meshes: None }
+        Velocurve { last: None, mesher: Mesher::default(), meshes: None, coarse: None }
     }
 
     /// Validate and solve a scene (JSON text): samples, errors, arm, trace. On error the
@@ -124,11 +125,48 @@ impl Velocurve {
                 return Ok(Meshes { key, meshes: m.clone() });
             }
         }
-        let g = sol.mesh(&mut self.mesher, Which::G).map_err(|e| JsError::new(&e.to_string()))?;
-        let q = sol.mesh(&mut self.mesher, Which::Q).map_err(|e| JsError::new(&e.to_string()))?;
-        let meshes = Rc::new([g, q]);
+        let meshes = mesh_both(&mut self.mesher, sol, sol.scene.resolution)?;
         self.meshes = Some((key, meshes.clone()));
         Ok(Meshes { key, meshes })
+    }
+
+    /// Both surfaces of the last solution at [`coarse_resolution`] of its resolution: what the
+    /// page draws while the scene changes in quick succession (a slider drag), where a frame's
+    /// cost in software WebGL is the surfaces' triangles (a quarter of them here). Cached by
+    /// `Scene::mesh_key` as [`Velocurve::meshes`] is.
+    #[wasm_bindgen(js_name = coarseMeshes)]
+    pub fn coarse_meshes(&mut self) -> Result<Meshes, JsError> {
+        let sol = self.last.as_ref().ok_or_else(|| JsError::new("no scene solved"))?;
+        let key = sol.scene.mesh_key();
+        if let Some((k, m)) = &self.coarse {
+            if *k == key {
+                return Ok(Meshes { key, meshes: m.clone() });
+            }
+        }
+        let meshes = mesh_both(&mut self.mesher, sol, coarse_resolution(sol.scene.resolution))?;
+        self.coarse = Some((key, meshes.clone()));
+        Ok(Meshes { key, meshes })
+    }
+}
+
+/// g and q of `sol` meshed at `resolution`.
+fn mesh_both(mesher: &mut Mesher, sol: &Solution, resolution: u32) -> Result<Rc<[Mesh; 2]>, JsError> {
+    let mut one = |which| sol.mesh_at(mesher, which, resolution).map_err(|e| JsError::new(&e.to_string()));
+    Ok(Rc::new([one(Which::G)?, one(Which::Q)?]))
+}
+
+/// The resolution of the coarse meshes ([`Velocurve::coarse_meshes`]) for a scene's
+/// `resolution`: half of it, rounded up, and at least 2 (the same mesh below 4).
+pub fn coarse_resolution(resolution: u32) -> u32 {
+    resolution.div_ceil(2).max(2)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn coarse_resolution_halves_rounding_up() {
+        let got: Vec<u32> = [2, 3, 4, 5, 47, 48, 256].map(super::coarse_resolution).to_vec();
+        assert_eq!(got, [2, 2, 2, 3, 24, 24, 128]);
     }
 }
 

@@ -61,6 +61,32 @@ fn meshes_and_traces() {
     assert_eq!(b.component_closed().to_vec(), vec![1]);
 }
 
+/// The coarse meshes are the meshes of the same scene at half its resolution (rounded up), with
+/// the same key; both stay cached side by side.
+#[wasm_bindgen_test]
+fn coarse_meshes_are_the_scene_at_half_resolution() {
+    let at = |r: u32| SCENE.replacen('{', &format!("{{\"resolution\": {r}, "), 1);
+    let mut h = Velocurve::new();
+    let b = solve(&mut h, &at(25));
+    let coarse = h.coarse_meshes().map_err(|_| "coarse failed").unwrap();
+    let fine = h.meshes().map_err(|_| "mesh failed").unwrap();
+    assert_eq!(coarse.key(), b.mesh_key());
+    let mut other = Velocurve::new();
+    solve(&mut other, &at(13));
+    let half = other.meshes().map_err(|_| "mesh failed").unwrap();
+    for w in [SurfaceId::G, SurfaceId::Q] {
+        assert_eq!(coarse.positions(w).to_vec(), half.positions(w).to_vec());
+        assert_eq!(coarse.indices(w).to_vec(), half.indices(w).to_vec());
+        assert!(
+            fine.indices(w).length() > 3 * coarse.indices(w).length(),
+            "a quarter of the triangles or so"
+        );
+    }
+    // Asked again for the same key: the cached coarse meshes, not the fine ones.
+    let again = h.coarse_meshes().map_err(|_| "coarse failed").unwrap();
+    assert_eq!(again.indices(SurfaceId::G).to_vec(), coarse.indices(SurfaceId::G).to_vec());
+}
+
 /// frameData at frame 0 of the fixture: p = (0.8, 0, 0.6), ∇g = 2p, ∇q = e_z, k = (0, −1, 0),
 /// c = (−1.25, 0, 0), and the three eq. (10) terms with v = v̇ = 0.5, T = 1/24.
 #[wasm_bindgen_test]

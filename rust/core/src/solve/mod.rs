@@ -321,11 +321,17 @@ impl Solution {
     /// Mesh surface `which` over the scene's bounds at its resolution, from the compiled
     /// surfaces (no recompile). Cache it by [`Scene::mesh_key`].
     pub fn mesh(&self, mesher: &mut Mesher, which: Which) -> Result<Mesh, Error> {
+        self.mesh_at(mesher, which, self.scene.resolution)
+    }
+
+    /// [`Solution::mesh`] at `resolution` cells per axis instead of the scene's (2..=256): the
+    /// page's coarse meshes, drawn while the user drags (the wasm layer's `coarseMeshes`).
+    pub fn mesh_at(&self, mesher: &mut Mesher, which: Which, resolution: u32) -> Result<Mesh, Error> {
         let s = match which {
             Which::G => &self.scene.curve().g,
             Which::Q => &self.scene.curve().q,
         };
-        mesher.mesh(s, self.scene.bounds, self.scene.resolution)
+        mesher.mesh(s, self.scene.bounds, resolution)
     }
 
     /// The arm's motion along `seq` as a BVH file.
