@@ -102,6 +102,20 @@ test('a reload in the middle of a drag, before the lagging link is written, keep
   await page.close();
 });
 
+test("a link of the tab's own taken again (a hash-only change) is what a reload shows", async () => {
+  const { page } = await openPage(browser, server.url);
+  await choosePreset(page, 'helix');
+  const helix = await shareUrl(page);
+  const scene = (await pageState(page)).scene;
+  await choosePreset(page, 'viviani');
+  await shareUrl(page);
+  await page.goto(helix); // the address bar: a hash-only change, no reload by itself
+  await page.reload();
+  await page.waitForSelector('body[data-ready="true"]');
+  assert.deepEqual((await pageState(page)).scene, scene, 'the link, not the newest scene of the tab');
+  await page.close();
+});
+
 test('Copy share link puts the URL with the scene on the clipboard', async () => {
   const { page } = await openPage(browser, server.url);
   await page.context().grantPermissions(['clipboard-read', 'clipboard-write'], { origin: server.url });

@@ -28,6 +28,7 @@ import {
   saveView,
   saveNewest,
   newestOfTab,
+  forgetTabLinks,
   sceneText,
   setStorage,
 } from './state.js';
@@ -228,9 +229,9 @@ async function main() {
   }
   // The share link and the saved view follow every drawn scene: at once after a pause, at most
   // every LINK_MS while scenes come in quick succession (a slider drag). Each history.replaceState
-  // of the hash cost the browser process 18 ms of a drag frame (bench/fluid.mjs drag: 38-44 → 49-50
-  // frames in 4 s without it). A reload in between still gets the newest scene: the tab keeps it
-  // with the links it wrote (state.js saveNewest, newestOfTab; start).
+  // of the hash cost the browser process 18 ms of a drag frame (a 4-s drag of the default scene:
+  // 38–44 → 49–55 frames without it; README "The drag"). A reload in between still gets the
+  // newest scene: the tab keeps it with the links it wrote (state.js saveNewest, newestOfTab).
   const LINK_MS = 500;
   let linkTimer = 0;
   let linkAt = -Infinity;
@@ -248,12 +249,13 @@ async function main() {
     if (wait <= 0 && !linkTimer) writeLink();
     else if (!linkTimer) linkTimer = setTimeout(writeLink, Math.max(0, wait));
   }
-  // A link the user navigated to (a hash-only change) is not overwritten by a pending write.
-  // Nothing is written when the page is left: a reload has taken the URL by then (and a write
-  // in pagehide would make the saved link differ from the one reloaded).
+  // A link the user navigated to (a hash-only change) is not overwritten by a pending write, and
+  // a reload shows it, not the tab's newest scene. Nothing is written when the page is left: a
+  // reload has taken the URL by then (a write in pagehide would not reach it).
   window.addEventListener('hashchange', () => {
     clearTimeout(linkTimer);
     linkTimer = 0;
+    forgetTabLinks();
   });
   views.controls.addEventListener('end', saveViewSoon);
   $('gl').addEventListener('keyup', saveViewSoon);

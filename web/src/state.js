@@ -65,8 +65,8 @@ export function readHash(hash = location.hash) {
 }
 
 /** Put a scene (and a view) in the URL without adding a history entry. The tab remembers the
- * last links it wrote (tabLinks): main.js writes the link at most every LINK_MS while a drag goes
- * on, and a reload of one of them takes the tab's newest scene instead (newestOfTab). */
+ * last links it wrote (sessionStorage): main.js writes the link at most every LINK_MS while a
+ * drag goes on, and a reload of one of them takes the tab's newest scene instead (newestOfTab). */
 export function writeHash(scene, view = null) {
   const h = hashFor(scene, view);
   if (location.hash !== h) history.replaceState(null, '', h);
@@ -101,6 +101,12 @@ function writeTab(v) {
  * links shows. */
 export function saveNewest(scene, view) {
   writeTab({ ...readTab(), scene, view });
+}
+
+/** Forget the links this tab wrote: the user navigated to a link of their own (hashchange), and
+ * a reload must show that one. */
+export function forgetTabLinks() {
+  writeTab({ ...readTab(), links: [] });
 }
 
 /** The tab's newest {scene, view} when `hash` is a link this tab wrote (a reload), else null. */
