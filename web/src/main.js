@@ -557,9 +557,10 @@ async function main() {
     const linked = newest ? { scene: newest.scene, view: newest.view ?? fromHash.view } : fromHash;
     if (linked?.scene) {
       res = await session.load(linked.scene, { reframe: true });
-      // The link's view, or this browser's newer one when the link is the scene it saved.
+      // The tab's newest view; else the link's, or this browser's newer one when the link is the
+      // scene it saved.
       const mine = saved.scene && sceneText(saved.scene) === sceneText(linked.scene);
-      view = mine && saved.view ? saved.view : linked.view;
+      view = newest ? linked.view : mine && saved.view ? saved.view : linked.view;
       if (res.error !== undefined) {
         notice(`This share link's scene is not valid (${res.error}); showing your last saved scene instead.`);
         res = null;

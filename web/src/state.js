@@ -153,11 +153,12 @@ export function loadSaved() {
   };
 }
 
-/** Remember the view (camera, frame, display settings, preset, locks). */
+/** Remember the view (camera, frame, display settings, preset, locks), in this tab's too. */
 export function saveView(view) {
   const v = readStore();
   v.view = view;
   writeStore(v);
+  writeTab({ ...readTab(), view });
 }
 
 /** Remember a scene the core accepted (the newest edit): the draft it came from is done. */
