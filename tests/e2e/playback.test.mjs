@@ -2,7 +2,14 @@
 // keys being ignored while the user types in a field.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { pageState, choosePreset, useBrowser, revision, waitForRecompute } from './harness.mjs';
+import {
+  pageState,
+  choosePreset,
+  useBrowser,
+  revision,
+  waitForRecompute,
+  recordShownFrames,
+} from './harness.mjs';
 
 let server, browser, page, errors;
 useBrowser((s) => ({ server, browser, page, errors } = s), {
@@ -128,9 +135,13 @@ test('while playing the math panel lags at most a quarter second; paused, it sho
   const fps = (await pageState(page)).scene.fps;
   const shownT = () => page.locator('#math [data-cell=t]').textContent().then(Number);
   const lags = [];
+  const runs = []; // [first, end) indices into the frames shown, per play
+  await recordShownFrames(page);
+  const shownCount = () => page.evaluate(() => window.__shown.length);
   for (let k = 0; k < 3; k++) {
     await page.getByRole('button', { name: 'Play', exact: true }).click();
-    for (let i = 0; i < 4; i++) {
+    const first = await shownCount();
+    for (let i = 0; i < 6; i++) {
       await page.waitForTimeout(120);
       const [t, f] = await page.evaluate(() => [
         Number(document.querySelector('#math [data-cell=t]').textContent),
@@ -138,6 +149,7 @@ test('while playing the math panel lags at most a quarter second; paused, it sho
       ]);
       lags.push(f / fps - t);
     }
+    runs.push([first, await shownCount()]);
     // Paused in one task with the reading: no timer of the panel's runs in between.
     const [t, frame] = await page.evaluate(() => {
       document.querySelector('[data-tl=play]').click();
@@ -151,10 +163,17 @@ test('while playing the math panel lags at most a quarter second; paused, it sho
     assert.equal(await shownT(), t);
   }
   // Playing, the time shown trails the frame by the fill interval and the time between two
-  // frames shown at most (or leads it, after the loop wrapped).
+  // frames shown at most (or leads it, after the loop wrapped). A panel not filled while playing
+  // would trail by the 0.72 s of a play.
+  const shown = await page.evaluate(() => window.__shown);
+  let gap = 0;
+  for (const [a, b] of runs)
+    for (let j = a + 1; j < b; j++) gap = Math.max(gap, shown[j][1] - shown[j - 1][1]);
+  const most = 0.25 + gap / 1000 + 0.02;
+  assert.ok(most < 0.6, `frames shown at most ${gap.toFixed(0)} ms apart`);
   assert.ok(
-    lags.every((d) => d < 0.4 || d < -0.5),
-    `lags ${lags.map((d) => d.toFixed(3))}`,
+    lags.every((d) => d < most || d < -0.5),
+    `lags ${lags.map((d) => d.toFixed(3))}, at most ${most.toFixed(3)}`,
   );
   assert.deepEqual(errors, []);
 });
