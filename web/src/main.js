@@ -21,17 +21,8 @@ import { createSession } from './session.js';
 import { createLimits } from './limits.js';
 import { numberOrText } from './fields.js';
 import { PRESETS, DEFAULT_PRESET, presetScene } from './presets.js';
-import {
-  readHash,
-  writeHash,
-  loadSaved,
-  saveView,
-  saveNewest,
-  newestOfTab,
-  forgetTabLinks,
-  sceneText,
-  setStorage,
-} from './state.js';
+import { readHash, loadSaved, saveNewest, newestOfTab, sceneText, setStorage } from './state.js';
+import { createPersistence } from './persist.js';
 import { wireExports, notice } from './exports.js';
 import { installDebugView } from './debugView.js';
 import { PAGE_METHOD } from './panel.js';
@@ -94,6 +85,9 @@ async function main() {
     },
   });
   const events = new EventTarget();
+  // The share link and the saved view (persist.js); the view state is defined below.
+  const persist = createPersistence({ scene: () => session?.valid, view: () => viewState() });
+  const { saveViewSoon, linkSoon } = persist;
   // Embed mode (?embed=1): views, timeline and legend only; this browser's saved scene untouched.
   const embed = isEmbed();
   if (embed) setStorage(false);
@@ -219,43 +213,6 @@ async function main() {
     preset,
     locks: { ...session.locks },
     method: pageMethod,
-  });
-  let viewTimer = 0;
-  function saveViewSoon() {
-    clearTimeout(viewTimer);
-    // localStorage only: the URL gets the view with each drawn scene and on Copy share link
-    // (a timer must never overwrite a link the user has just pasted).
-    viewTimer = setTimeout(() => session.valid && saveView(viewState()), 250);
-  }
-  // The share link and the saved view follow every drawn scene: at once after a pause, at most
-  // every LINK_MS while scenes come in quick succession (a slider drag). Each history.replaceState
-  // of the hash cost the browser process 18 ms of a drag frame (a 4-s drag of the default scene:
-  // 38–44 → 49–55 frames without it; README "The drag"). A reload in between still gets the
-  // newest scene: the tab keeps it with the links it wrote (state.js saveNewest, newestOfTab).
-  const LINK_MS = 500;
-  let linkTimer = 0;
-  let linkAt = -Infinity;
-  function writeLink() {
-    clearTimeout(linkTimer);
-    linkTimer = 0;
-    linkAt = performance.now();
-    if (!session.valid) return;
-    const v = viewState();
-    writeHash(session.valid, v);
-    saveView(v);
-  }
-  function linkSoon() {
-    const wait = linkAt + LINK_MS - performance.now();
-    if (wait <= 0 && !linkTimer) writeLink();
-    else if (!linkTimer) linkTimer = setTimeout(writeLink, Math.max(0, wait));
-  }
-  // A link the user navigated to (a hash-only change) is not overwritten by a pending write, and
-  // a reload shows it, not the tab's newest scene. Nothing is written when the page is left: a
-  // reload has taken the URL by then (a write in pagehide would not reach it).
-  window.addEventListener('hashchange', () => {
-    clearTimeout(linkTimer);
-    linkTimer = 0;
-    forgetTabLinks();
   });
   views.controls.addEventListener('end', saveViewSoon);
   $('gl').addEventListener('keyup', saveViewSoon);
@@ -529,7 +486,7 @@ async function main() {
     placeMarkers: () => current && placeMarkers(current),
     // A whole scene from outside (an embed message): taken or refused as a whole.
     loadScene: (scene) => ((preset = ''), session.load(scene, { reframe: true })),
-    persistView: () => session.valid && (writeHash(session.valid, viewState()), saveView(viewState())),
+    persistView: () => persist.writeNow(),
   });
 
   // ---- read-only view for tests and tooling (debugView.js) ----------------------------------
@@ -542,7 +499,7 @@ async function main() {
     preset,
     viewState,
     views,
-    linkPending: () => linkTimer !== 0,
+    linkPending: persist.pending,
   }));
 
   // ---- start-up: the hash, else the last saved scene, else the default preset -----------------
@@ -596,11 +553,7 @@ async function main() {
       await session.load(saved.draft, { revert: true, keepLocks: true });
     }
     if (view) applyView(view);
-    if (session.valid) {
-      const v = viewState();
-      writeHash(session.valid, v);
-      saveView(v);
-    }
+    persist.writeNow();
     // Performance marks read by the benchmark (bench/page.mjs, bench/fluid.mjs): the first rendered
     // frame, and the main-thread time of every animation frame — the per-frame measures only when
     // the benchmark's probe is installed (window.__vcProbe, before the page's scripts): otherwise a

@@ -119,15 +119,7 @@ impl Velocurve {
     /// `Scene::mesh_key`, so calling it again for an unchanged key costs nothing.
     pub fn meshes(&mut self) -> Result<Meshes, JsError> {
         let sol = self.last.as_ref().ok_or_else(|| JsError::new("no scene solved"))?;
-        let key = sol.scene.mesh_key();
-        if let Some((k, m)) = &self.meshes {
-            if *k == key {
-                return Ok(Meshes { key, meshes: m.clone() });
-            }
-        }
-        let meshes = mesh_both(&mut self.mesher, sol, sol.scene.resolution)?;
-        self.meshes = Some((key, meshes.clone()));
-        Ok(Meshes { key, meshes })
+        cached(&mut self.meshes, &mut self.mesher, sol, sol.scene.resolution)
     }
 
     /// Both surfaces of the last solution at [`coarse_resolution`] of its resolution: what the
@@ -137,22 +129,28 @@ impl Velocurve {
     #[wasm_bindgen(js_name = coarseMeshes)]
     pub fn coarse_meshes(&mut self) -> Result<Meshes, JsError> {
         let sol = self.last.as_ref().ok_or_else(|| JsError::new("no scene solved"))?;
-        let key = sol.scene.mesh_key();
-        if let Some((k, m)) = &self.coarse {
-            if *k == key {
-                return Ok(Meshes { key, meshes: m.clone() });
-            }
-        }
-        let meshes = mesh_both(&mut self.mesher, sol, coarse_resolution(sol.scene.resolution))?;
-        self.coarse = Some((key, meshes.clone()));
-        Ok(Meshes { key, meshes })
+        cached(&mut self.coarse, &mut self.mesher, sol, coarse_resolution(sol.scene.resolution))
     }
 }
 
-/// g and q of `sol` meshed at `resolution`.
-fn mesh_both(mesher: &mut Mesher, sol: &Solution, resolution: u32) -> Result<Rc<[Mesh; 2]>, JsError> {
+/// g and q of `sol` meshed at `resolution`, from `slot` when it holds them for the scene's mesh
+/// key (then at no cost), else meshed and kept there.
+fn cached(
+    slot: &mut Option<(u64, Rc<[Mesh; 2]>)>,
+    mesher: &mut Mesher,
+    sol: &Solution,
+    resolution: u32,
+) -> Result<Meshes, JsError> {
+    let key = sol.scene.mesh_key();
+    if let Some((k, m)) = slot {
+        if *k == key {
+            return Ok(Meshes { key, meshes: m.clone() });
+        }
+    }
     let mut one = |which| sol.mesh_at(mesher, which, resolution).map_err(|e| JsError::new(&e.to_string()));
-    Ok(Rc::new([one(Which::G)?, one(Which::Q)?]))
+    let meshes = Rc::new([one(Which::G)?, one(Which::Q)?]);
+    *slot = Some((key, meshes.clone()));
+    Ok(Meshes { key, meshes })
 }
 
 /// The resolution of the coarse meshes ([`Velocurve::coarse_meshes`]) for a scene's
