@@ -84,6 +84,7 @@ export async function launch() {
       '--no-first-run',
       '--use-angle=swiftshader',
       '--enable-unsafe-swiftshader',
+      ...(process.env.VELOCURVE_CHROME_FLAGS ?? '').split(' ').filter(Boolean),
     ],
   });
 }

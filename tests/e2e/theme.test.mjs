@@ -105,17 +105,25 @@ test('prefers-reduced-motion: no spinner animation, no tour transition, no autop
     await page.goto(server.url);
     await page.waitForSelector('body[data-ready="true"]');
     await page.waitForFunction(() => document.body.dataset.busy === 'false');
-    const spin = await page.evaluate(
-      () => getComputedStyle(document.querySelector('.spinner')).animationName,
-    );
+    // The spinner as shown while computing, and hidden (no animation: a running one makes the
+    // browser draw the page every frame).
+    const spin = await page.evaluate(() => {
+      const el = document.querySelector('.spinner');
+      const idle = getComputedStyle(el).animationName;
+      document.body.dataset.busy = 'true';
+      const busy = getComputedStyle(el).animationName;
+      document.body.dataset.busy = 'false';
+      return { idle, busy };
+    });
+    assert.equal(spin.idle, 'none', 'a hidden spinner does not turn');
     await page.getByRole('button', { name: 'Tour', exact: true }).click();
     await page.locator('.tour').waitFor();
     const tour = await page.evaluate(() => getComputedStyle(document.querySelector('.tour')).animationName);
     if (reducedMotion === 'reduce') {
-      assert.equal(spin, 'none');
+      assert.equal(spin.busy, 'none');
       assert.equal(tour, 'none');
     } else {
-      assert.equal(spin, 'spin');
+      assert.equal(spin.busy, 'spin');
       assert.equal(tour, 'tour-in');
     }
     const st = await pageState(page);

@@ -217,9 +217,24 @@ export function createClient({ onBusy = () => {}, onRestart = () => {}, watchdog
     }
   }
 
+  let early = null; // {sceneJson, answer}: see prefetch
+
+  /** Start computing the scene the page will show first, before the page is built (its WebGL
+   * context and shaders take most of a second in software WebGL): the first compute() of the
+   * same text, with nothing drawn yet, takes this answer instead of asking again. */
+  function prefetch(sceneJson) {
+    early = { sceneJson, answer: compute(sceneJson) };
+  }
+
   /** Compute a scene (JSON text). `have()` returns the {meshKey, traceKey} the page already
    * draws, evaluated when the request is posted. Resolves {bundle} | {error, field} | {stale}. */
   function compute(sceneJson, have = () => ({})) {
+    if (early) {
+      const { sceneJson: text, answer } = early;
+      early = null;
+      const h = have();
+      if (text === sceneJson && !h.meshKey && !h.traceKey) return answer;
+    }
     ensureWorker();
     return new Promise((resolve) => {
       const req = { sceneJson, have, resolve };
@@ -282,6 +297,7 @@ export function createClient({ onBusy = () => {}, onRestart = () => {}, watchdog
 
   return {
     compute,
+    prefetch,
     cancel,
     exportText,
     layout,

@@ -183,7 +183,7 @@ export function createCompositor(renderer, scene, camera) {
 
   function dispose() {
     for (const v of views)
-      for (const rt of [v.full, v.fast, v.A, v.B, v.M, ...v.L]) {
+      for (const rt of [v.full, v.fast, v.A, v.B, v.M, v.M1, ...v.L]) {
         rt?.depthTexture?.dispose();
         rt?.dispose();
       }
@@ -197,7 +197,17 @@ export function createCompositor(renderer, scene, camera) {
     if (views.length === sizes.length && views.every((v, i) => v.w === sizes[i][0] && v.h === sizes[i][1]))
       return;
     dispose();
-    views = sizes.map(([w, h]) => ({ w, h, full: null, fast: null, A: null, B: null, M: null, L: [] }));
+    views = sizes.map(([w, h]) => ({
+      w,
+      h,
+      full: null,
+      fast: null,
+      A: null,
+      B: null,
+      M: null,
+      M1: null,
+      L: [],
+    }));
   }
 
   const rtOf = (v, key, opts, w = v.w, h = v.h) => {
@@ -460,22 +470,23 @@ void main() {
 
   /** Playback frame of view i: moving objects over the cached static layer. Only the box of the
    * moving objects now and at the previous composite is drawn (the canvas keeps its drawing
-   * buffer); after another path drew the view, all of it. */
-  function composite(i, m, r) {
+   * buffer); after another path drew the view, all of it. The moving objects are multisampled
+   * unless `multisample` is false (views.js: while playback cannot keep up). */
+  function composite(i, m, r, multisample = true) {
     // The world matrices once for the frame (the boxes below and the two scene renders).
     scene.updateMatrixWorld();
     camera.matrixWorldInverse.copy(camera.matrixWorld).invert();
     scene.matrixWorldAutoUpdate = false;
     try {
-      compositeView(i, m, r);
+      compositeView(i, m, r, multisample);
     } finally {
       scene.matrixWorldAutoUpdate = true;
     }
   }
 
-  function compositeView(i, m, r) {
+  function compositeView(i, m, r, multisample) {
     const v = views[i];
-    const M = rtOf(v, 'M', { samples: 4, depth: true });
+    const M = multisample ? rtOf(v, 'M', { samples: 4, depth: true }) : rtOf(v, 'M1', { depth: true });
     const mBox = movingBox(m.moving, v.w, v.h);
     const all = union(mBox, movingBox(m.overlay, v.w, v.h));
     const damage = v.prevBox === undefined ? [0, 0, v.w, v.h] : union(all, v.prevBox);
@@ -523,9 +534,76 @@ void main() {
     renderer.autoClear = auto;
   }
 
-  /** Compile the copy quad's shader (a promise): every frame needs it. */
-  function warm() {
-    return renderer.compileAsync(new THREE.Mesh(quad.geometry, copyMat), ortho).catch(() => {});
+  /** Start compiling the first full frame's shaders (the scene's and the copy quad's) without
+   * waiting for them: the GPU process compiles while this thread goes on (warm then finds them
+   * linked). */
+  function compile(allMasks) {
+    const keep = camera.layers.mask;
+    camera.layers.mask = allMasks.reduce((m, x) => m | x.full, 0);
+    renderer.compile(scene, camera);
+    camera.layers.mask = keep;
+    renderer.compile(new THREE.Mesh(quad.geometry, copyMat), ortho);
+  }
+
+  /** Draw every kind of object of the scene once as the first full frame will (into a
+   * multisampled target, then copied to the canvas) with a stand-in triangle of the same
+   * attributes: software WebGL (SwiftShader) turns a shader into machine code when it is first
+   * drawn with a render state (a Vulkan pipeline), not when it is linked. Called before any
+   * object has vertices, while the worker computes the first scene (main.js); the first frame
+   * then finds its programs and pipelines made. Waits for the GPU process to link the programs
+   * (three.js reads their uniforms); the pipelines are made after it returns. */
+  function warm(allMasks) {
+    const kinds = new Map();
+    scene.traverse((o) => {
+      if (o === fillQuad || Array.isArray(o.material) || !o.material) return;
+      if (!(o.isMesh || o.isLine || o.isPoints)) return;
+      const key = [o.material.uuid, o.type, ...Object.keys(o.geometry.attributes), Boolean(o.geometry.index)];
+      if (!kinds.has(key.join())) kinds.set(key.join(), o);
+    });
+    const stand = [...kinds.values()].map(standIn);
+    // A target of one pixel in the full target's formats: a render state made for it is the one
+    // the full target uses (and its clear and multisample resolve cost nothing).
+    const rt = target(1, 1, { samples: 4 });
+    for (const c of stand) scene.add(c);
+    try {
+      renderInto(
+        rt,
+        allMasks.reduce((m, x) => m | x.full, 0),
+      );
+      toCanvas(rt, { x: 0, y: 0, w: 1, h: 1 });
+    } finally {
+      for (const c of stand) {
+        scene.remove(c);
+        c.geometry.dispose();
+        c.dispose?.();
+      }
+      rt.dispose();
+    }
+  }
+
+  /** A copy of mesh, line or points `o` drawing one triangle with the attributes of `o`'s
+   * geometry (their types and sizes: the pipeline's vertex layout), its material and layers. */
+  function standIn(o) {
+    const g = new THREE.BufferGeometry();
+    for (const [name, a] of Object.entries(o.geometry.attributes)) {
+      const array = new a.array.constructor(3 * a.itemSize);
+      if (name === 'position') array.set([0, 0, 0, 1e-3, 0, 0, 0, 1e-3, 0].slice(0, array.length));
+      g.setAttribute(name, new THREE.BufferAttribute(array, a.itemSize, a.normalized));
+    }
+    if (o.geometry.index) g.setIndex([0, 1, 2]);
+    let c;
+    if (o.isInstancedMesh) {
+      c = new THREE.InstancedMesh(g, o.material, 1);
+      if (o.instanceColor) c.setColorAt(0, new THREE.Color());
+    } else if (o.isMesh) c = new THREE.Mesh(g, o.material);
+    else if (o.isLineSegments) c = new THREE.LineSegments(g, o.material);
+    else if (o.isLineLoop) c = new THREE.LineLoop(g, o.material);
+    else if (o.isLine) c = new THREE.Line(g, o.material);
+    else c = new THREE.Points(g, o.material);
+    c.layers.mask = o.layers.mask;
+    c.renderOrder = o.renderOrder;
+    c.frustumCulled = false;
+    return c;
   }
 
   /** Start compiling what the static cache and playback need and the first frame does not: the
@@ -548,15 +626,26 @@ void main() {
     // waits for the GPU process to finish all it was given) half a second later, on one pixel:
     // made by the first composite, it waited 350 ms behind the frames queued before it (the
     // 100,001-frame scene's first Play, bench/heavy.mjs profiled from the click).
+    // The moving objects' render states too (SwiftShader makes them at their first draw): into
+    // targets of one pixel in M's formats, multisampled or not (composite), and the arrows into
+    // one in the canvas's.
     setTimeout(() => {
-      const v = views[0];
-      if (!v) return;
-      const M = rtOf(v, 'M', { samples: 4, depth: true });
-      M.scissor.set(0, 0, 1, 1);
-      M.scissorTest = true;
-      renderer.setRenderTarget(M);
+      if (!views[0]) return;
+      const moving = allMasks.reduce((m, x) => m | x.moving, 0);
+      const overlay = allMasks.reduce((m, x) => m | x.overlay, 0);
       fillMat.uniforms.tDepth.value = null;
-      drawQuad(fillMat);
+      for (const [opts, mask] of [
+        [{ samples: 4, depth: true }, moving],
+        [{ depth: true }, moving],
+        [{}, overlay],
+      ]) {
+        const rt = target(1, 1, opts);
+        fillQuad.layers.mask = moving;
+        fillQuad.visible = mask === moving;
+        renderInto(rt, mask);
+        fillQuad.visible = false;
+        rt.dispose();
+      }
       renderer.setRenderTarget(null);
       renderer.setViewport(0, 0, 1, 1);
       renderer.setScissor(0, 0, 1, 1);
@@ -566,6 +655,7 @@ void main() {
   }
 
   return {
+    compile,
     warm,
     warmPlayback,
     resize,

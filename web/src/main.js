@@ -7,7 +7,6 @@
 // ('drawn'), the frame changed ('frame') and the page is ready ('ready').
 import * as THREE from 'three';
 import GUI from 'lil-gui';
-import { createClient } from './client.js';
 import { createViews, LAYER_LINEAR, LAYER_VELOCITY } from './views.js';
 import { createObjects, COLORS } from './objects.js';
 import { createArm } from './arm.js';
@@ -21,13 +20,12 @@ import { createSession } from './session.js';
 import { createLimits } from './limits.js';
 import { numberOrText } from './fields.js';
 import { PRESETS, DEFAULT_PRESET, presetScene } from './presets.js';
-import { readHash, loadSaved, saveNewest, newestOfTab, sceneText, setStorage } from './state.js';
+import { saveNewest, sceneText } from './state.js';
 import { createPersistence } from './persist.js';
 import { wireExports, notice } from './exports.js';
 import { installDebugView } from './debugView.js';
 import { PAGE_METHOD } from './panel.js';
 import { applyArcTable } from './arcTable.js';
-import { isEmbed } from './embed.js';
 import { wireTeaching } from './teaching.js';
 import { createProgress } from './progress.js';
 import { unreachedMask } from './records.js';
@@ -49,8 +47,14 @@ const display = {
   resolution: 48,
 };
 
-async function main() {
+/** Build the page around the worker client boot.js started (`boot`: the client, its `hooks`,
+ * embed mode and the scenes read at start-up, the first of which the worker is computing). */
+export async function main({ client, hooks, embed, fromHash, saved, newest, linked }) {
   let session = null; // created below; the worker may die before
+  // The bundle being drawn (see draw): declared before anything the worker's first answer calls
+  // back (showIdle), since boot.js asked for it before this function ran.
+  let drawToken = 0;
+  let drawing = false;
   // Cancel (after 200 ms of computing): stop the worker, keep the scene drawn and its draft.
   const progress = createProgress($('busy'), {
     onCancel() {
@@ -59,42 +63,37 @@ async function main() {
       notice('Cancelled: the scene shown is the last one computed.');
     },
   });
-  const client = createClient({
-    onBusy(b) {
-      progress(b);
-      // The drawing of an answer runs after this callback: report idle once it is done.
-      if (b) body.dataset.busy = 'true';
-      else setTimeout(showIdle, 0);
-    },
-    // The worker died (a trap, an error, the browser stopped it) and a new one was started
-    // (client.js): say so; when nothing was pending, compute the scene again on the new worker.
-    // The draft, the valid scene, the field errors and the view are the page's: nothing is lost.
-    onRestart({ reason, resent, hung, gaveUp }) {
-      body.dataset.workerRestarts = String(client.restarts);
-      if (gaveUp) {
-        notice(`The computing worker keeps stopping (${reason}); edit the scene to try again.`);
-        return;
-      }
-      if (hung && !resent) {
-        // The scene it hung on is not sent again (it would hang again); the error says so.
-        notice(`The computing worker gave ${reason}; restarted it. Edit the scene to try again.`);
-        return;
-      }
-      notice(`The computing worker stopped (${reason}); restarted it and recomputed the scene.`);
-      if (!resent && session?.valid) session.refresh();
-    },
-  });
+  hooks.onBusy = (b) => {
+    progress(b);
+    // The drawing of an answer runs after this callback: report idle once it is done.
+    if (b) body.dataset.busy = 'true';
+    else setTimeout(showIdle, 0);
+  };
+  // The worker died (a trap, an error, the browser stopped it) and a new one was started
+  // (client.js): say so; when nothing was pending, compute the scene again on the new worker.
+  // The draft, the valid scene, the field errors and the view are the page's: nothing is lost.
+  hooks.onRestart = ({ reason, resent, hung, gaveUp }) => {
+    body.dataset.workerRestarts = String(client.restarts);
+    if (gaveUp) {
+      notice(`The computing worker keeps stopping (${reason}); edit the scene to try again.`);
+      return;
+    }
+    if (hung && !resent) {
+      // The scene it hung on is not sent again (it would hang again); the error says so.
+      notice(`The computing worker gave ${reason}; restarted it. Edit the scene to try again.`);
+      return;
+    }
+    notice(`The computing worker stopped (${reason}); restarted it and recomputed the scene.`);
+    if (!resent && session?.valid) session.refresh();
+  };
+  // The first scene is being computed since boot.js asked for it (its answer is drawn below).
+  if (client.busy) hooks.onBusy(true);
   const events = new EventTarget();
   // The share link and the saved view (persist.js); the view state is defined below.
   const persist = createPersistence({ scene: () => session?.valid, view: () => viewState() });
   const { saveViewSoon, linkSoon } = persist;
-  // Embed mode (?embed=1): views, timeline and legend only; this browser's saved scene untouched.
-  const embed = isEmbed();
-  if (embed) setStorage(false);
   body.classList.toggle('embed', embed);
 
-  // The 3D objects exist before the first answer: their shaders compile (in parallel, where the
-  // browser can) while the worker loads the wasm module and solves the first scene.
   const views = createViews($('gl'), [$('label-linear'), $('label-velocity')], {
     stacked: embed ? (w, h) => h > w : undefined,
     onRest: () => saveViewSoon(),
@@ -105,7 +104,11 @@ async function main() {
     createArm(views.scene, LAYER_VELOCITY, COLORS.velocity),
   ];
   const overlay = createOverlay(views.scene, $('math'));
-  views.warm();
+  // The first frame's shaders and render states, made while the worker computes.
+  performance.mark('velocurve:views');
+  // The first frame's shaders compile in the GPU process while the page is built; their
+  // render states are made (views.warm) before the first scene is drawn.
+  views.compile();
   // The buffer layouts come from the core; every module reads them.
   setLayout(await client.layout());
   const plots = createPlots($('plot-v'), $('plot-ds'), $('plot-err'));
@@ -163,12 +166,10 @@ async function main() {
     },
   });
 
-  let drawToken = 0; // the bundle being drawn (see draw)
-  let drawing = false;
-  function onFrame(n) {
+  function onFrame(n, lagging = false) {
     // Half-way through drawing a bundle the frame waits: the last stage shows it (see draw).
     if (drawing) return;
-    views.invalidateFrame();
+    views.invalidateFrame(lagging);
     objects.setCurrent(n);
     arms[0].show(n);
     arms[1].show(n);
@@ -257,6 +258,7 @@ async function main() {
     if (!drawing) body.dataset.busy = String(client.busy);
   }
   async function draw(b, reframe) {
+    if (drawToken === 0) performance.mark('velocurve:first-answer');
     const token = ++drawToken;
     drawing = true;
     body.dataset.busy = 'true';
@@ -504,14 +506,9 @@ async function main() {
 
   // ---- start-up: the hash, else the last saved scene, else the default preset -----------------
   async function start() {
-    const fromHash = readHash();
-    const saved = loadSaved();
+    // The scenes read above (fromHash, saved, newest, linked), in that order of preference.
     let res;
     let view = null;
-    // A reload of a link this tab wrote: the tab's newest scene and view (the link follows a
-    // drag at most every LINK_MS).
-    const newest = fromHash?.scene ? newestOfTab() : null;
-    const linked = newest ? { scene: newest.scene, view: newest.view ?? fromHash.view } : fromHash;
     if (linked?.scene) {
       res = await session.load(linked.scene, { reframe: true });
       // The tab's newest view; else the link's, or this browser's newer one when the link is the
@@ -581,12 +578,7 @@ async function main() {
     body.dataset.ready = 'true';
     events.dispatchEvent(new Event('ready'));
   }
+  views.warm();
+  performance.mark('velocurve:warm');
   return start();
 }
-
-main().catch((e) => {
-  const el = $('error');
-  el.textContent = `velocurve failed to start: ${e.message ?? e}`;
-  el.hidden = false;
-  console.error(e);
-});

@@ -1,8 +1,9 @@
 // The timeline: Play/Pause, scrub slider, step back/forward, loop, playback rate, and the
 // scene's fps and duration. Space plays/pauses and ← → step one frame when the focus is on the
 // page itself, the views or the frame slider; on any other control Space and Enter press that
-// control, as everywhere. tick(now) runs in the render loop and calls onFrame(n) only when the
-// frame changes, onPause(n) when playback stops. fps and duration are sent as typed
+// control, as everywhere. tick(now) runs in the render loop and calls onFrame(n, lagging) only
+// when the frame changes (lagging: playback passed over frames it could have shown), onPause(n)
+// when playback stops. fps and duration are sent as typed
 // (onTiming(key, text)); the core says what is wrong with a bad value, next to its input.
 
 /** Where the playback keys act: the page body, the 3D views, the frame slider. */
@@ -46,7 +47,8 @@ export function createTimeline(root, { onFrame, onTiming, onPause = () => {} }) 
   let skipping = '';
 
   const FIGURE_SPACE = '\u2007';
-  function showFrame() {
+  /** `lagging`: playback passed over frames the display could have shown (see tick). */
+  function showFrame(lagging = false) {
     slider.value = String(frame);
     const last = String(count - 1);
     const t = (frame / fps).toFixed(3);
@@ -64,7 +66,7 @@ export function createTimeline(root, { onFrame, onTiming, onPause = () => {} }) 
       skipNote.dataset.text = skipping;
       skipNote.hidden = !skipping;
     }
-    onFrame(frame);
+    onFrame(frame, lagging);
   }
 
   /** Count a displayed frame at `now` (ms); once a second, say whether frames are skipped. */
@@ -124,9 +126,12 @@ export function createTimeline(root, { onFrame, onTiming, onPause = () => {} }) 
       }
     }
     if (f !== frame) {
+      // Frames passed over although the display could show each one (a scene rate within
+      // 60/s): the drawing lags (views.js then draws playback frames cheaper).
+      const lagging = f > frame + 1 && fps * parseFloat(rate.value) <= 60;
       frame = f;
       countShown(now);
-      showFrame();
+      showFrame(lagging);
     }
   }
   document.addEventListener('visibilitychange', () => (last = -1));

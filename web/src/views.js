@@ -25,6 +25,11 @@ const REST_MS = 250;
 const BURST_MS = 1000;
 /** ms without a change before idle frames build the static cache (it competes with a drag). */
 const CACHE_IDLE_MS = 1000;
+/** Playback frames draw the moving objects without multisampling (half their cost in software
+ * WebGL) once LAGS_TO_ADAPT of the last LAG_WINDOW frame changes passed over frames, until the
+ * next full-quality frame (at rest). */
+const LAG_WINDOW = 8;
+const LAGS_TO_ADAPT = 3;
 /** Fast frames: the resolution scale follows the time between them, within these bounds. */
 const SCALE_MIN = 0.35;
 const FAST_TARGET_MS = 50;
@@ -77,8 +82,20 @@ export function createViews(
   let shown = { version: -1, mode: 'none' }; // what the canvas shows
   let scale = 0.6; // fast frames' resolution scale (adaptive)
   let lastFast = -Infinity;
-  /** Frames drawn by each path, and the current fast scale (read by bench/fluid.mjs). */
-  const stats = { full: 0, fast: 0, composite: 0, cacheSteps: 0, cacheReady: false, scale, pixelRatio: 1 };
+  let multisample = true; // playback's moving objects (see LAG_WINDOW)
+  let lags = []; // whether each of the last frame changes passed over frames
+  /** Frames drawn by each path, the current fast scale and whether playback multisamples the
+   * moving objects (read by bench/fluid.mjs). */
+  const stats = {
+    full: 0,
+    fast: 0,
+    composite: 0,
+    cacheSteps: 0,
+    cacheReady: false,
+    scale,
+    pixelRatio: 1,
+    multisample,
+  };
   function changed() {
     version++;
     prevChange = lastChange;
@@ -216,9 +233,14 @@ export function createViews(
   /** Something static changed (a scene, a display setting, the theme): draw everything again. */
   const invalidate = () => changed();
   /** Only the frame changed (playback, scrubbing): the moving objects moved. */
-  function invalidateFrame() {
+  /** The frame shown changed; `lagging`: playback passed over frames it could have shown. */
+  function invalidateFrame(lagging = false) {
     frameDirty = true;
     lastFrameChange = performance.now();
+    lags.push(lagging);
+    if (lags.length > LAG_WINDOW) lags.shift();
+    if (lags.filter(Boolean).length >= LAGS_TO_ADAPT) multisample = false;
+    stats.multisample = multisample;
   }
 
   // Keyboard: with the views focused, arrow keys orbit (Shift: faster), + and − zoom.
@@ -333,18 +355,28 @@ export function createViews(
       const g = { x: r.x, y: h - r.y - r.h, w: r.w, h: r.h };
       if (mode === 'full') comp.full(i, MASKS[i], g);
       else if (mode === 'fast') comp.fast(i, MASKS[i], g, scale);
-      else comp.composite(i, MASKS[i], g);
+      else comp.composite(i, MASKS[i], g, multisample);
     });
     stats[mode]++;
     shown = { version, mode };
+    if (mode === 'full') {
+      // At rest: playback starts multisampled again.
+      multisample = true;
+      lags = [];
+      stats.multisample = multisample;
+    }
     if (mode === 'full') comp.warmPlayback(MASKS); // once, after the first full frame
   }
 
-  /** Compile the scene's and the compositor's shaders without waiting for them (the first
-   * frame then need not compile them itself). */
+  /** Start compiling the first full frame's shaders (compositor.js compile): at once. */
+  function compile() {
+    comp.compile(MASKS);
+  }
+
+  /** Make the first full frame's shaders and render states (compositor.js warm): waits for
+   * the GPU process to compile what compile() started. */
   function warm() {
-    camera.layers.mask = MASKS[0].full | MASKS[1].full;
-    return Promise.all([renderer.compileAsync(scene, camera), comp.warm()]).catch(() => {});
+    comp.warm(MASKS);
   }
 
   /** Both views at full quality, now. */
@@ -409,6 +441,7 @@ export function createViews(
     update,
     invalidate,
     invalidateFrame,
+    compile,
     warm,
     stats,
     /** Draw both views now by one path ('full', 'fast', 'composite'): for tools comparing them. */

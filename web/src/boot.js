@@ -1,0 +1,36 @@
+// The page's entry: starts the computing worker and asks it for the first scene, then loads the
+// rest of the page (main.js: three.js, lil-gui, the views — 690 KB of script). The worker loads
+// the wasm core and solves the first scene while this thread evaluates the rest and creates the
+// WebGL context (software WebGL: the context and its shaders take most of the first second).
+import { createClient } from './client.js';
+import { readHash, loadSaved, newestOfTab, sceneText, setStorage } from './state.js';
+import { presetScene, DEFAULT_PRESET } from './presets.js';
+import { isEmbed } from './embed.js';
+
+/** What the worker reports before main.js is there to hear it: the page sets these (main.js). */
+const hooks = { onBusy: () => {}, onRestart: () => {} };
+const client = createClient({
+  onBusy: (b) => hooks.onBusy(b),
+  onRestart: (e) => hooks.onRestart(e),
+});
+
+// Embed mode (?embed=1): views, timeline and legend only; this browser's saved scene untouched.
+const embed = isEmbed();
+if (embed) setStorage(false);
+// The scene shown first: the tab's newest scene when this is a reload of a link it wrote (the
+// link follows a drag at most every LINK_MS, persist.js), else the link's, else this browser's
+// saved one, else the default preset.
+const fromHash = readHash();
+const saved = loadSaved();
+const newest = fromHash?.scene ? newestOfTab() : null;
+const linked = newest ? { scene: newest.scene, view: newest.view ?? fromHash.view } : fromHash;
+client.prefetch(sceneText(linked?.scene ?? saved.scene ?? presetScene(DEFAULT_PRESET)));
+
+import('./main.js')
+  .then((m) => m.main({ client, hooks, embed, fromHash, saved, newest, linked }))
+  .catch((e) => {
+    const el = document.getElementById('error');
+    el.textContent = `velocurve failed to start: ${e.message ?? e}`;
+    el.hidden = false;
+    console.error(e);
+  });
