@@ -30,6 +30,8 @@
 // target, whose texture colour space it writes; the targets are flagged so, with an RGBA8
 // format (no sRGB decoding on write or read).
 import * as THREE from 'three';
+import { PEELS, QUAD_VERTEX, COPY, DEPTH_FILL, COMPOSITE } from './shaders.js';
+import { objectKinds, standIn } from './warmup.js';
 
 /** Layers (views.js sets the camera): 0 and the view's layer (1, 2) are static opaque objects;
  * these four per view layer (1 linear, 2 velocity) the rest. */
@@ -38,7 +40,6 @@ export const glassLayer = (viewLayer) => 6 + viewLayer; // 7, 8: transparent sta
 export const movingLayer = (viewLayer) => 8 + viewLayer; // 9, 10: moved by playback
 export const overlayLayer = (viewLayer) => 10 + viewLayer; // 11, 12: arrows (no depth test)
 
-const PEELS = 4;
 const CLEAR_NONE = new THREE.Color(0, 0, 0);
 
 function mask(bits) {
@@ -80,8 +81,6 @@ function target(w, h, { samples = 0, depth = false, linear = false, float = fals
   return rt;
 }
 
-const QUAD_VERTEX = 'varying vec2 vUv; void main() { vUv = uv; gl_Position = vec4(position.xy, 0.0, 1.0); }';
-
 function quadMaterial(fragmentShader, uniforms, extra = {}) {
   return new THREE.ShaderMaterial({
     uniforms,
@@ -92,55 +91,6 @@ function quadMaterial(fragmentShader, uniforms, extra = {}) {
     ...extra,
   });
 }
-
-const COPY = `uniform sampler2D tSrc; varying vec2 vUv;
-void main() { gl_FragColor = texture2D(tSrc, vUv); }`;
-
-// Depth of B into the bound target's depth buffer (colour untouched).
-const DEPTH_FILL = `uniform sampler2D tDepth; uniform vec2 uOrigin;
-void main() { gl_FragDepth = texelFetch(tDepth, ivec2(gl_FragCoord.xy - uOrigin), 0).x; }`;
-
-// The moving objects' colour (M) under the peeled layers nearer than them, with M's coverage as
-// alpha (blended over A). A layer texel: (colour as r·65536 + g·256 + b, alpha, depth, –).
-const COMPOSITE = `uniform sampler2D tM; uniform sampler2D tMDepth; uniform sampler2D tL[${PEELS}];
-uniform vec2 uOrigin;
-void main() {
-  ivec2 p = ivec2(gl_FragCoord.xy - uOrigin);
-  vec4 m = texelFetch(tM, p, 0);
-  if (m.a <= 0.0) discard;
-  float dm = texelFetch(tMDepth, p, 0).x;
-  // The layers in front of M, in draw order: sort key rank + ½(1 − depth) (far first on a tie).
-  vec4 l[${PEELS}];
-  float k[${PEELS}];
-${Array.from(
-  { length: PEELS },
-  (_, i) => `  l[${i}] = texelFetch(tL[${i}], p, 0);
-  k[${i}] = l[${i}].y > 0.0 && l[${i}].z < dm ? l[${i}].w + 0.5 * (1.0 - l[${i}].z) : 1e9;
-`,
-).join('')}${[
-  [0, 1],
-  [2, 3],
-  [0, 2],
-  [1, 3],
-  [1, 2],
-]
-  .map(
-    ([a, b]) => `  if (k[${b}] < k[${a}]) {
-    vec4 tl = l[${a}]; l[${a}] = l[${b}]; l[${b}] = tl;
-    float tk = k[${a}]; k[${a}] = k[${b}]; k[${b}] = tk;
-  }
-`,
-  )
-  .join('')}  vec3 c = m.rgb / m.a;
-${Array.from(
-  { length: PEELS },
-  (
-    _,
-    i,
-  ) => `  if (k[${i}] < 1e8) c = mix(c, mod(floor(l[${i}].x / vec3(65536.0, 256.0, 1.0)), 256.0) / 255.0, l[${i}].y);
-`,
-).join('')}  gl_FragColor = vec4(c, m.a);
-}`;
 
 export function createCompositor(renderer, scene, camera) {
   const ortho = new THREE.OrthographicCamera(-1, 1, 1, -1, 0, 1);
@@ -553,14 +503,7 @@ void main() {
    * then finds its programs and pipelines made. Waits for the GPU process to link the programs
    * (three.js reads their uniforms); the pipelines are made after it returns. */
   function warm(allMasks) {
-    const kinds = new Map();
-    scene.traverse((o) => {
-      if (o === fillQuad || Array.isArray(o.material) || !o.material) return;
-      if (!(o.isMesh || o.isLine || o.isPoints)) return;
-      const key = [o.material.uuid, o.type, ...Object.keys(o.geometry.attributes), Boolean(o.geometry.index)];
-      if (!kinds.has(key.join())) kinds.set(key.join(), o);
-    });
-    const stand = [...kinds.values()].map(standIn);
+    const stand = objectKinds(scene, (o) => o !== fillQuad).map(standIn);
     // A target of one pixel in the full target's formats: a render state made for it is the one
     // the full target uses (and its clear and multisample resolve cost nothing).
     const rt = target(1, 1, { samples: 4 });
@@ -579,31 +522,6 @@ void main() {
       }
       rt.dispose();
     }
-  }
-
-  /** A copy of mesh, line or points `o` drawing one triangle with the attributes of `o`'s
-   * geometry (their types and sizes: the pipeline's vertex layout), its material and layers. */
-  function standIn(o) {
-    const g = new THREE.BufferGeometry();
-    for (const [name, a] of Object.entries(o.geometry.attributes)) {
-      const array = new a.array.constructor(3 * a.itemSize);
-      if (name === 'position') array.set([0, 0, 0, 1e-3, 0, 0, 0, 1e-3, 0].slice(0, array.length));
-      g.setAttribute(name, new THREE.BufferAttribute(array, a.itemSize, a.normalized));
-    }
-    if (o.geometry.index) g.setIndex([0, 1, 2]);
-    let c;
-    if (o.isInstancedMesh) {
-      c = new THREE.InstancedMesh(g, o.material, 1);
-      if (o.instanceColor) c.setColorAt(0, new THREE.Color());
-    } else if (o.isMesh) c = new THREE.Mesh(g, o.material);
-    else if (o.isLineSegments) c = new THREE.LineSegments(g, o.material);
-    else if (o.isLineLoop) c = new THREE.LineLoop(g, o.material);
-    else if (o.isLine) c = new THREE.Line(g, o.material);
-    else c = new THREE.Points(g, o.material);
-    c.layers.mask = o.layers.mask;
-    c.renderOrder = o.renderOrder;
-    c.frustumCulled = false;
-    return c;
   }
 
   /** Start compiling what the static cache and playback need and the first frame does not: the
