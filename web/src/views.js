@@ -23,8 +23,10 @@ const REST_MS = 250;
 /** A change this soon after the previous one is part of a burst (a drag): drawn fast. Longer than
  * REST_MS: on a slow machine a drag's results come seconds apart, each must not pay full quality. */
 const BURST_MS = 1000;
-/** ms without a change before idle frames build the static cache (it competes with a drag). */
-const CACHE_IDLE_MS = 1000;
+/** ms without a change before idle frames build the static cache (it competes with a drag).
+ * 1000 made a Play pressed half a second after a scene was drawn run on fast frames while the
+ * cache was built (bench/heavy.mjs: 2.8 frames shown/s; 12.7 with 400). */
+const CACHE_IDLE_MS = 400;
 /** Playback frames draw the moving objects without multisampling (half their cost in software
  * WebGL) once LAGS_TO_ADAPT of the last LAG_WINDOW frame changes passed over frames, until the
  * next full-quality frame (at rest). */
