@@ -1,7 +1,8 @@
 // Screenshots of every preset at rest, from two builds of the page, and their pixel difference:
 // "nothing visibly lost" (issue 15). Also, on the new build, each playback frame drawn by the
 // compositor (moving objects over the cached static layer) against the full render of the same
-// frame. Headless Chromium with SwiftShader, 1400×850, device pixel ratio 1, dark theme.
+// frame, as drawn normally and as drawn while playback lags (the moving objects not
+// multisampled). Headless Chromium with SwiftShader, 1400×850, device pixel ratio 1, dark theme.
 //
 //   node bench/screens.mjs --before DIR --after DIR [--out tests/screenshots/fluid] [--presets a,b]
 //
@@ -108,6 +109,7 @@ async function main() {
   const browser = await launch();
   const rest = [];
   const play = [];
+  const lagging = [];
   try {
     for (const preset of PRESETS) {
       const a = await open(browser, before.url, preset);
@@ -132,7 +134,7 @@ async function main() {
         const count = await b.page.evaluate(() => window.__velocurve.state.count);
         for (const f of [Math.floor(count / 3), Math.floor((2 * count) / 3)]) {
           const pair = [];
-          for (const mode of ['full', 'composite']) {
+          for (const mode of ['full', 'composite', 'composite-single']) {
             // Drawn and read in one task (an animation frame in between could draw again).
             const shot = await b.page.evaluate(
               ([f, mode]) => {
@@ -150,6 +152,9 @@ async function main() {
           const e = await diff(b.page, pair[0], pair[1]);
           save(`${preset}-frame${f}-composite-diff.png`, e.png);
           play.push(row(`${preset}, frame ${f}`, e));
+          const g = await diff(b.page, pair[0], pair[2]);
+          save(`${preset}-frame${f}-composite-single-diff.png`, g.png);
+          lagging.push(row(`${preset}, frame ${f}`, g));
         }
       }
       await b.context.close();
@@ -166,6 +171,10 @@ async function main() {
   console.log(rest.join('\n'));
   console.log(`\nPlayback frames, composited → full render of the same frame (after):\n\n${head}`);
   console.log(play.join('\n'));
+  console.log(
+    `\nPlayback frames while playback lags (moving objects not multisampled) → full render:\n\n${head}`,
+  );
+  console.log(lagging.join('\n'));
 }
 
 main().catch((e) => {

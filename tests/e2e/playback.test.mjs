@@ -177,3 +177,32 @@ test('while playing the math panel lags at most a quarter second; paused, it sho
   );
   assert.deepEqual(errors, []);
 });
+
+test('playback that passes over frames draws the moving objects without multisampling until at rest', async () => {
+  const multisample = () => page.evaluate(() => window.__velocurveRender.stats.multisample);
+  await page.waitForFunction(() => window.__velocurveRender.stats.cacheReady, null, { timeout: 30000 });
+  assert.equal(await multisample(), true, 'multisampled to start with');
+  // Every animation frame made to take 120 ms: the 24 fps scene then passes over frames.
+  await page.evaluate(() => {
+    window.__slow = true;
+    const f = () => {
+      if (!window.__slow) return;
+      const t = performance.now();
+      while (performance.now() - t < 120);
+      requestAnimationFrame(f);
+    };
+    requestAnimationFrame(f);
+  });
+  await page.getByRole('button', { name: 'Play', exact: true }).click();
+  await page.waitForFunction(() => window.__velocurveRender.stats.multisample === false, null, {
+    timeout: 15000,
+  });
+  await page.evaluate(() => (window.__slow = false));
+  if (await page.getByRole('button', { name: 'Pause', exact: true }).count())
+    await page.getByRole('button', { name: 'Pause', exact: true }).click();
+  // At rest the full frame is drawn, and the next playback starts multisampled.
+  await page.waitForFunction(() => window.__velocurveRender.stats.multisample === true, null, {
+    timeout: 15000,
+  });
+  assert.deepEqual(errors, []);
+});

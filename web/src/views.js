@@ -446,8 +446,20 @@ export function createViews(
     compile,
     warm,
     stats,
-    /** Draw both views now by one path ('full', 'fast', 'composite'): for tools comparing them. */
-    drawAs: (mode) => (mode !== 'composite' || comp.ready(version)) && (draw(mode), true),
+    /** Draw both views now by one path ('full', 'fast', 'composite', 'composite-single'): for
+     * tools comparing them. */
+    drawAs(mode) {
+      if (mode !== 'full' && mode !== 'fast' && !comp.ready(version)) return false;
+      // 'composite-single': a playback frame as drawn while playback lags (not multisampled).
+      const keep = multisample;
+      if (mode === 'composite-single') multisample = false;
+      try {
+        draw(mode === 'composite-single' ? 'composite' : mode);
+      } finally {
+        multisample = keep;
+      }
+      return true;
+    },
     rects,
     viewAt,
     getView,
