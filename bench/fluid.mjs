@@ -81,6 +81,11 @@ export async function firstFrame(browser, url, viewport) {
         first_frame_ms: m('velocurve:first-frame'),
         presented_ms: m('velocurve:first-frame-presented'),
         ready_ms: m('velocurve:ready'),
+        // The start-up's steps (main.js): views made, first frame's programs warmed, the first
+        // answer drawn.
+        views_ms: m('velocurve:views'),
+        warm_ms: m('velocurve:warm'),
+        answer_ms: m('velocurve:first-answer'),
         marks: performance.getEntriesByType('mark').map((e) => [e.name, Math.round(e.startTime)]),
       };
     });
@@ -328,6 +333,9 @@ function summarise(out, presets) {
     floor_raf_per_s: med(out.floor, 'raf_per_s'),
     first_frame_ms: med(out.first, 'first_frame_ms'),
     ready_ms: med(out.first, 'ready_ms'),
+    views_ms: med(out.first, 'views_ms'),
+    warm_ms: med(out.first, 'warm_ms'),
+    answer_ms: med(out.first, 'answer_ms'),
     playback: Object.fromEntries(
       presets.map((p) => [
         p,
@@ -423,7 +431,7 @@ export function fluidLines(sum) {
     `fluid: WebGL renderer "${sum.renderer}"` +
       (sum.gpu ? '' : ' — no GPU here: software WebGL; a real GPU was not measured'),
     `fluid: floor (a canvas of that size only cleared every frame): ${f(sum.floor_raf_per_s)} rAF/s on this machine now`,
-    `fluid: first frame ${f(sum.first_frame_ms, 0)} ms (data ready ${f(sum.ready_ms, 0)} ms)`,
+    `fluid: first frame ${f(sum.first_frame_ms, 0)} ms (data ready ${f(sum.ready_ms, 0)} ms; views made at ${f(sum.views_ms, 0)}, warmed at ${f(sum.warm_ms, 0)}, first answer drawn from ${f(sum.answer_ms, 0)} ms)`,
   ];
   for (const [p, r] of Object.entries(sum.playback))
     lines.push(

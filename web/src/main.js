@@ -104,7 +104,6 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
     createArm(views.scene, LAYER_VELOCITY, COLORS.velocity),
   ];
   const overlay = createOverlay(views.scene, $('math'));
-  // The first frame's shaders and render states, made while the worker computes.
   performance.mark('velocurve:views');
   // The first frame's shaders compile in the GPU process while the page is built; their
   // render states are made (views.warm) before the first scene is drawn.
