@@ -234,8 +234,8 @@ export function createViews(
 
   /** Something static changed (a scene, a display setting, the theme): draw everything again. */
   const invalidate = () => changed();
-  /** Only the frame changed (playback, scrubbing): the moving objects moved. */
-  /** The frame shown changed; `lagging`: playback passed over frames it could have shown. */
+  /** Only the frame changed (playback, scrubbing): the moving objects moved. `lagging`: playback
+   * passed over frames it could have shown. */
   function invalidateFrame(lagging = false) {
     frameDirty = true;
     lastFrameChange = performance.now();
@@ -366,8 +366,8 @@ export function createViews(
       multisample = true;
       lags = [];
       stats.multisample = multisample;
+      comp.warmPlayback(MASKS); // once, after the first full frame
     }
-    if (mode === 'full') comp.warmPlayback(MASKS); // once, after the first full frame
   }
 
   /** Start compiling the first full frame's shaders (compositor.js compile): at once. */
