@@ -17,10 +17,10 @@
 //        float; the rank: the object's place in A's transparent draw order, ×2, +1 for a front
 //        face, as three.js draws a double-sided transparent object's back faces first).
 //   Per frame, A is copied over the box the moving objects cover now and covered at the previous
-//   frame (the canvas keeps its drawing buffer); the moving objects are drawn (multisampled)
-//   into M over B's depth; where M covers a pixel, the peeled layers nearer than M are blended
-//   over it in their draw order (at most 4 are kept) and the result blended over A by M's
-//   coverage; the arrows are drawn last, as in a full render (they ignore depth). The surfaces
+//   frame (the canvas keeps its drawing buffer); the moving objects are drawn into M over B's
+//   depth (multisampled; into M1, not multisampled, while playback lags: views.js); where M
+//   covers a pixel, the peeled layers nearer than M are blended over it in their draw order (at
+//   most 4 are kept) and the result blended over A by M's coverage; the arrows are drawn last, as in a full render (they ignore depth). The surfaces
 //   over an arm behind them are blended as in a full render (except the order of two fragments
 //   of one object and face at one pixel, e.g. a torus seen edge-on, taken far to near), and a
 //   frame costs a few textured quads instead of the surfaces' triangles.
