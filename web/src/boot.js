@@ -7,7 +7,8 @@ import { readHash, loadSaved, newestOfTab, sceneText, setStorage } from './state
 import { presetScene, DEFAULT_PRESET } from './presets.js';
 import { isEmbed } from './embed.js';
 
-/** What the worker reports before main.js is there to hear it: the page sets these (main.js). */
+/** The client's callbacks, set by main.js; until then a busy change is picked up by main.js
+ * (client.busy) and a restart goes unannounced (the client sends the first scene again). */
 const hooks = { onBusy: () => {}, onRestart: () => {} };
 const client = createClient({
   onBusy: (b) => hooks.onBusy(b),
