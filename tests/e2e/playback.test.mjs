@@ -179,9 +179,15 @@ test('while playing the math panel lags at most a quarter second; paused, it sho
 });
 
 test('playback that passes over frames draws the moving objects without multisampling until at rest', async () => {
-  const multisample = () => page.evaluate(() => window.__velocurveRender.stats.multisample);
-  await page.waitForFunction(() => window.__velocurveRender.stats.cacheReady, null, { timeout: 30000 });
-  assert.equal(await multisample(), true, 'multisampled to start with');
+  // A 24 fps scene (a test before may have left another rate), at rest (the full frame drawn
+  // after a playback the tests before may have left lagging).
+  await choosePreset(page, 'sphere-plane');
+  assert.equal((await pageState(page)).scene.fps, 24);
+  await page.waitForFunction(
+    () => window.__velocurveRender.stats.cacheReady && window.__velocurveRender.stats.multisample,
+    null,
+    { timeout: 30000 },
+  );
   // Every animation frame made to take 120 ms: the 24 fps scene then passes over frames.
   await page.evaluate(() => {
     window.__slow = true;

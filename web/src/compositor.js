@@ -530,7 +530,7 @@ void main() {
    * frame they would delay it, and compiled by the cache's first build step itself they made a
    * long task of 400–700 ms (bench/heavy.mjs --profile: getProgramInfoLog). Without
    * KHR_parallel_shader_compile (SwiftShader has none) the compile goes on in the GPU process;
-   * the first use, 400 ms later at least (views.js CACHE_IDLE_MS), finds it done. */
+   * the first use, a second later at least (views.js CACHE_IDLE_MS), finds it done. */
   let playbackWarm = false;
   function warmPlayback(allMasks) {
     if (playbackWarm) return;

@@ -24,9 +24,10 @@ const REST_MS = 250;
  * REST_MS: on a slow machine a drag's results come seconds apart, each must not pay full quality. */
 const BURST_MS = 1000;
 /** ms without a change before idle frames build the static cache (it competes with a drag).
- * 1000 made a Play pressed half a second after a scene was drawn run on fast frames while the
- * cache was built (bench/heavy.mjs: 2.8 frames shown/s; 12.7 with 400). */
-const CACHE_IDLE_MS = 400;
+ * A Play pressed sooner runs on fast frames while the cache is built (the 100,001-frame scene:
+ * 2.8 frames shown/s; bench/heavy.mjs). 400 made that 12.7/s, but a Play right after a pause then
+ * waited behind a build step (frames shown 333 ms apart, playback.test.mjs): not kept. */
+const CACHE_IDLE_MS = 1000;
 /** Playback frames draw the moving objects without multisampling (half their cost in software
  * WebGL) once LAGS_TO_ADAPT of the last LAG_WINDOW frame changes passed over frames, until the
  * next full-quality frame (at rest). */
