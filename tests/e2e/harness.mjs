@@ -70,6 +70,8 @@ export const CHROME =
   process.env.CHROME_PATH ||
   ['/usr/bin/chromium', '/usr/bin/chromium-browser', '/usr/bin/google-chrome'].find((p) => fs.existsSync(p));
 
+/** Headless Chromium with software WebGL (SwiftShader); VELOCURVE_CHROME_FLAGS adds flags (space
+ * separated), e.g. `--disable-gpu-compositing` to measure another configuration. */
 export async function launch() {
   if (!CHROME) throw new Error('no Chromium found: install chromium or set CHROME_PATH');
   return chromium.launch({
