@@ -65,6 +65,9 @@ export function masks(layer) {
   };
 }
 
+/** The layers of `key` ('full', 'moving', …) of every view's masks, as one camera mask. */
+const allOf = (allMasks, key) => allMasks.reduce((m, x) => m | x[key], 0);
+
 function target(w, h, { samples = 0, depth = false, linear = false, float = false } = {}) {
   const filter = linear ? THREE.LinearFilter : THREE.NearestFilter;
   const rt = new THREE.WebGLRenderTarget(w, h, {
@@ -489,7 +492,7 @@ void main() {
    * linked). */
   function compile(allMasks) {
     const keep = camera.layers.mask;
-    camera.layers.mask = allMasks.reduce((m, x) => m | x.full, 0);
+    camera.layers.mask = allOf(allMasks, 'full');
     renderer.compile(scene, camera);
     camera.layers.mask = keep;
     renderer.compile(new THREE.Mesh(quad.geometry, copyMat), ortho);
@@ -509,10 +512,7 @@ void main() {
     const rt = target(1, 1, { samples: 4 });
     for (const c of stand) scene.add(c);
     try {
-      renderInto(
-        rt,
-        allMasks.reduce((m, x) => m | x.full, 0),
-      );
+      renderInto(rt, allOf(allMasks, 'full'));
       toCanvas(rt, { x: 0, y: 0, w: 1, h: 1 });
     } finally {
       for (const c of stand) {
@@ -538,7 +538,7 @@ void main() {
     const quads = new THREE.Scene();
     for (const mat of [fillMat, compMat]) quads.add(new THREE.Mesh(quad.geometry, mat));
     renderer.compile(quads, ortho);
-    const glass = allMasks.reduce((m, x) => m | x.glass, 0);
+    const glass = allOf(allMasks, 'glass');
     withPeelMaterials({ ranks: new Map() }, glass, () => renderer.compile(scene, camera));
     // The quads' first use (three.js then asks WebGL for the program's uniforms, a call that
     // waits for the GPU process to finish all it was given) half a second later, on one pixel:
@@ -549,16 +549,15 @@ void main() {
     // one in the canvas's.
     setTimeout(() => {
       if (!views[0]) return;
-      const moving = allMasks.reduce((m, x) => m | x.moving, 0);
-      const overlay = allMasks.reduce((m, x) => m | x.overlay, 0);
+      const moving = allOf(allMasks, 'moving');
       fillMat.uniforms.tDepth.value = null;
+      fillQuad.layers.mask = moving;
       for (const [opts, mask] of [
         [{ samples: 4, depth: true }, moving],
         [{ depth: true }, moving],
-        [{}, overlay],
+        [{}, allOf(allMasks, 'overlay')],
       ]) {
         const rt = target(1, 1, opts);
-        fillQuad.layers.mask = moving;
         fillQuad.visible = mask === moving;
         renderInto(rt, mask);
         fillQuad.visible = false;

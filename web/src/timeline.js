@@ -3,8 +3,8 @@
 // page itself, the views or the frame slider; on any other control Space and Enter press that
 // control, as everywhere. tick(now) runs in the render loop and calls onFrame(n, lagging) only
 // when the frame changes (lagging: playback passed over frames it could have shown), onPause(n)
-// when playback stops. fps and duration are sent as typed
-// (onTiming(key, text)); the core says what is wrong with a bad value, next to its input.
+// when playback stops. fps and duration are sent as typed (onTiming(key, text)); the core says
+// what is wrong with a bad value, next to its input.
 
 /** Where the playback keys act: the page body, the 3D views, the frame slider. */
 function playbackTarget(t) {
