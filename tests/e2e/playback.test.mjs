@@ -134,6 +134,7 @@ test('while playing the math panel lags at most a quarter second; paused, it sho
   });
   const fps = (await pageState(page)).scene.fps;
   const shownT = () => page.locator('#math [data-cell=t]').textContent().then(Number);
+  const READS = 12; // a play: 12 reads 120 ms apart
   const lags = [];
   const runs = []; // [first, end) indices into the frames shown, per play
   await recordShownFrames(page);
@@ -141,7 +142,7 @@ test('while playing the math panel lags at most a quarter second; paused, it sho
   for (let k = 0; k < 3; k++) {
     await page.getByRole('button', { name: 'Play', exact: true }).click();
     const first = await shownCount();
-    for (let i = 0; i < 6; i++) {
+    for (let i = 0; i < READS; i++) {
       await page.waitForTimeout(120);
       const [t, f] = await page.evaluate(() => [
         Number(document.querySelector('#math [data-cell=t]').textContent),
@@ -164,13 +165,16 @@ test('while playing the math panel lags at most a quarter second; paused, it sho
   }
   // Playing, the time shown trails the frame by the fill interval and the time between two
   // frames shown at most (or leads it, after the loop wrapped). A panel not filled while playing
-  // would trail by the 0.72 s of a play.
+  // would trail by up to the 1.44 s of a play: the bound must stay below that for the test to
+  // tell (a frame of this software WebGL now and then takes 0.4 s: with 6 reads a play and a
+  // bound of 0.6 s this failed on a full run of this file in 3 runs of 4, also before the change
+  // that added the lag-dependent drawing).
   const shown = await page.evaluate(() => window.__shown);
   let gap = 0;
   for (const [a, b] of runs)
     for (let j = a + 1; j < b; j++) gap = Math.max(gap, shown[j][1] - shown[j - 1][1]);
   const most = 0.25 + gap / 1000 + 0.02;
-  assert.ok(most < 0.6, `frames shown at most ${gap.toFixed(0)} ms apart`);
+  assert.ok(most < 1.2, `frames shown at most ${gap.toFixed(0)} ms apart`);
   assert.ok(
     lags.every((d) => d < most || d < -0.5),
     `lags ${lags.map((d) => d.toFixed(3))}, at most ${most.toFixed(3)}`,
