@@ -17,12 +17,14 @@
 //        float; the rank: the object's place in A's transparent draw order, ×2, +1 for a front
 //        face, as three.js draws a double-sided transparent object's back faces first).
 //   Per frame, A is copied over the box the moving objects cover now and covered at the previous
-//   frame (the canvas keeps its drawing buffer); the moving objects are drawn into M over B's
-//   depth (multisampled; into M1, not multisampled, while playback lags: views.js); where M
-//   covers a pixel, the peeled layers nearer than M are blended over it in their draw order (at
-//   most 4 are kept) and the result blended over A by M's coverage; the arrows are drawn last, as in a full render (they ignore depth). The surfaces
-//   over an arm behind them are blended as in a full render (except the order of two fragments
-//   of one object and face at one pixel, e.g. a torus seen edge-on, taken far to near), and a
+//   frame (the canvas keeps its drawing buffer); the moving objects are drawn over B's depth by
+//   copies of their materials that blend the peeled layers nearer than the fragment over its
+//   colour, in their draw order (at most 4 are kept; variants.js layeredOf): multisampled into
+//   M, then M over A by its coverage; while playback lags (views.js) not multisampled, straight
+//   onto the canvas with B's depth filled in there. The arrows are drawn last, as in a full
+//   render (they ignore depth). The surfaces over an arm behind them are blended as in a full
+//   render (except the order of two fragments of one object and face at one pixel, e.g. a torus
+//   seen edge-on, taken far to near), and a
 //   frame costs a few textured quads instead of the surfaces' triangles.
 //
 // Render targets hold the colour exactly as the canvas would (sRGB-encoded bytes, blending in
@@ -30,7 +32,8 @@
 // target, whose texture colour space it writes; the targets are flagged so, with an RGBA8
 // format (no sRGB decoding on write or read).
 import * as THREE from 'three';
-import { PEELS, QUAD_VERTEX, COPY, DEPTH_FILL, COMPOSITE } from './shaders.js';
+import { PEELS, QUAD_VERTEX, COPY, DEPTH_FILL, OVER } from './shaders.js';
+import { peelOf, peelUniforms, layeredOf, layerUniforms, withVariants } from './variants.js';
 import { objectKinds, standIn } from './warmup.js';
 
 /** Layers (views.js sets the camera): 0 and the view's layer (1, 2) are static opaque objects;
@@ -110,14 +113,9 @@ export function createCompositor(renderer, scene, camera) {
   fillQuad.renderOrder = -1e9;
   fillQuad.visible = false;
   scene.add(fillQuad);
-  const compMat = quadMaterial(
-    COMPOSITE,
-    {
-      tM: { value: null },
-      tMDepth: { value: null },
-      tL: { value: [] },
-      uOrigin: { value: new THREE.Vector2() },
-    },
+  const overMat = quadMaterial(
+    OVER,
+    { tM: { value: null }, uOrigin: { value: new THREE.Vector2() } },
     { transparent: true, blending: THREE.NormalBlending },
   );
 
@@ -136,7 +134,7 @@ export function createCompositor(renderer, scene, camera) {
 
   function dispose() {
     for (const v of views)
-      for (const rt of [v.full, v.fast, v.A, v.B, v.M, v.M1, ...v.L]) {
+      for (const rt of [v.full, v.fast, v.A, v.B, v.M, ...v.L]) {
         rt?.depthTexture?.dispose();
         rt?.dispose();
       }
@@ -158,7 +156,6 @@ export function createCompositor(renderer, scene, camera) {
       A: null,
       B: null,
       M: null,
-      M1: null,
       L: [],
     }));
   }
@@ -241,53 +238,6 @@ export function createCompositor(renderer, scene, camera) {
 
   // ---- the static cache ----------------------------------------------------------------------
 
-  // Peeling copies of the transparent materials: opaque writes (no blending) of colour, alpha and
-  // depth, dropping fragments behind B or not behind the previous layer.
-  const peelUniforms = {
-    tPeelPrev: { value: null },
-    tPeelOpaque: { value: null },
-    uPeelFirst: { value: true },
-  };
-  const peelMats = new WeakMap();
-  function peelOf(mat) {
-    let p = peelMats.get(mat);
-    if (!p) {
-      p = mat.clone();
-      p.userData.rank = { value: 0 };
-      p.onBeforeCompile = (shader) => {
-        Object.assign(shader.uniforms, peelUniforms, { uPeelRank: p.userData.rank });
-        shader.fragmentShader = shader.fragmentShader.replace(
-          'void main() {',
-          `uniform sampler2D tPeelPrev; uniform sampler2D tPeelOpaque; uniform bool uPeelFirst;
-uniform float uPeelRank;
-void main() {
-  ivec2 peelP = ivec2(gl_FragCoord.xy);
-  if (gl_FragCoord.z >= texelFetch(tPeelOpaque, peelP, 0).x) discard;
-  vec4 peelPrev = texelFetch(tPeelPrev, peelP, 0);
-  if (!uPeelFirst && (peelPrev.y <= 0.0 || gl_FragCoord.z <= peelPrev.z)) discard;`,
-        );
-        // Pack colour (as the canvas would hold it), alpha and depth into the float texel.
-        const end = shader.fragmentShader.lastIndexOf('}');
-        shader.fragmentShader =
-          shader.fragmentShader.slice(0, end) +
-          `  vec3 peelC = floor(clamp(gl_FragColor.rgb, 0.0, 1.0) * 255.0 + 0.5);
-  gl_FragColor = vec4(dot(peelC, vec3(65536.0, 256.0, 1.0)), gl_FragColor.a, gl_FragCoord.z,
-    2.0 * uPeelRank + (gl_FrontFacing ? 1.0 : 0.0));
-}`;
-      };
-      p.customProgramCacheKey = () => 'velocurve-peel';
-      peelMats.set(mat, p);
-    }
-    p.color.copy(mat.color);
-    p.opacity = mat.opacity;
-    p.side = mat.side;
-    p.transparent = false;
-    p.blending = THREE.NoBlending;
-    p.depthWrite = true;
-    p.depthTest = true;
-    return p;
-  }
-
   function glassObjects(glassMask) {
     const out = [];
     const test = new THREE.Layers();
@@ -317,18 +267,14 @@ void main() {
     }
   }
 
+  /** Run `fn` with the transparent objects of `glassMask` drawn by their peeling copies. */
   function withPeelMaterials(v, glassMask, fn) {
-    const swapped = [];
-    for (const o of glassObjects(glassMask)) {
-      swapped.push([o, o.material]);
-      o.material = peelOf(o.material);
-      o.material.userData.rank.value = v.ranks.get(o) ?? 0;
-    }
-    try {
-      fn();
-    } finally {
-      for (const [o, m] of swapped) o.material = m;
-    }
+    const peel = (mat, o) => {
+      const p = peelOf(mat);
+      p.userData.rank.value = v.ranks.get(o) ?? 0;
+      return p;
+    };
+    withVariants(glassObjects(glassMask), peel, fn);
   }
 
   /** The cache's build steps for the views' masks, as functions. */
@@ -437,9 +383,37 @@ void main() {
     }
   }
 
+  /** The objects of `layersMask` with a material (the fill quad aside). */
+  function objectsOf(layersMask) {
+    const out = [];
+    _test.mask = layersMask;
+    scene.traverse((o) => {
+      if (o.material && o !== fillQuad && o.layers.test(_test)) out.push(o);
+    });
+    return out;
+  }
+
+  /** B's depth (the fill quad: it ignores the camera and is drawn before every opaque object),
+   * then the moving objects of `m` under the peeled layers of view `v` (their layered copies),
+   * in one render into the bound target; `origin`: where the view's pixel (0, 0) is in it. */
+  function renderMoving(v, m, origin) {
+    fillMat.uniforms.tDepth.value = v.B.depthTexture;
+    fillMat.uniforms.uOrigin.value.copy(origin);
+    layerUniforms.tLayers.value = v.L.map((l) => l.texture);
+    layerUniforms.uLayerOrigin.value.copy(origin);
+    fillQuad.layers.mask = m.moving;
+    fillQuad.visible = true;
+    camera.layers.mask = m.moving;
+    try {
+      withVariants(objectsOf(m.moving), layeredOf, () => renderer.render(scene, camera));
+    } finally {
+      fillQuad.visible = false;
+    }
+  }
+
+  const _origin = new THREE.Vector2();
   function compositeView(i, m, r, multisample) {
     const v = views[i];
-    const M = multisample ? rtOf(v, 'M', { samples: 4, depth: true }) : rtOf(v, 'M1', { depth: true });
     const mBox = movingBox(m.moving, v.w, v.h);
     const all = union(mBox, movingBox(m.overlay, v.w, v.h));
     const damage = v.prevBox === undefined ? [0, 0, v.w, v.h] : union(all, v.prevBox);
@@ -450,22 +424,16 @@ void main() {
       renderer.setScissor(r.x + x0 / pr, r.y + y0 / pr, (x1 - x0) / pr, (y1 - y0) / pr);
     const auto = renderer.autoClear;
     renderer.autoClear = false;
-    if (mBox) {
+    if (mBox && multisample) {
+      // Multisampled: into M (cleared to nothing), then M over A.
+      const M = rtOf(v, 'M', { samples: 4 });
       M.scissor.set(mBox[0], mBox[1], mBox[2] - mBox[0], mBox[3] - mBox[1]);
       M.scissorTest = true;
       renderer.setRenderTarget(M);
       renderer.setClearColor(CLEAR_NONE, 0);
       renderer.clear();
       renderer.setClearColor(clearHex, 1);
-      // B's depth first, then the moving objects, in one render (one multisample resolve): the
-      // fill quad ignores the camera and is drawn before every opaque object.
-      fillMat.uniforms.tDepth.value = v.B.depthTexture;
-      fillMat.uniforms.uOrigin.value.set(0, 0);
-      fillQuad.layers.mask = m.moving;
-      fillQuad.visible = true;
-      camera.layers.mask = m.moving;
-      renderer.render(scene, camera);
-      fillQuad.visible = false;
+      renderMoving(v, m, _origin.set(0, 0));
     }
     renderer.setRenderTarget(null);
     renderer.setViewport(r.x, r.y, r.w, r.h);
@@ -474,19 +442,21 @@ void main() {
     drawQuad(copyMat);
     if (mBox) {
       scissor(mBox);
-      const u = compMat.uniforms;
-      u.tM.value = M.texture;
-      u.tMDepth.value = M.depthTexture;
-      u.tL.value = v.L.map((l) => l.texture);
-      u.uOrigin.value.set(Math.round(r.x * pr), Math.round(r.y * pr));
-      drawQuad(compMat);
+      _origin.set(Math.round(r.x * pr), Math.round(r.y * pr));
+      if (multisample) {
+        overMat.uniforms.tM.value = v.M.texture;
+        overMat.uniforms.uOrigin.value.copy(_origin);
+        drawQuad(overMat);
+      } else {
+        // Not multisampled: straight onto the canvas over A, depth-tested against B there.
+        renderMoving(v, m, _origin);
+      }
     }
     scissor(damage);
     camera.layers.mask = m.overlay;
     renderer.render(scene, camera);
     renderer.autoClear = auto;
   }
-
   /** Start compiling the first full frame's shaders (the scene's and the copy quad's) without
    * waiting for them: the GPU process compiles while this thread goes on (warm then finds them
    * linked). */
@@ -525,49 +495,52 @@ void main() {
   }
 
   /** Start compiling what the static cache and playback need and the first frame does not: the
-   * peeling copies of the transparent materials and composite()'s quads. Called once the first
-   * full frame is drawn: software WebGL compiles on the thread that draws, so before the first
-   * frame they would delay it, and compiled by the cache's first build step itself they made a
-   * long task of 400–700 ms (bench/heavy.mjs --profile: getProgramInfoLog). Without
-   * KHR_parallel_shader_compile (SwiftShader has none) the compile goes on in the GPU process;
-   * the first use, a second later at least (views.js CACHE_IDLE_MS), finds it done. */
+   * peeling copies of the transparent materials, the moving objects' layered copies and
+   * composite()'s quads. Called once the first full frame is drawn: software WebGL compiles on
+   * the thread that draws, so before the first frame they would delay it, and compiled by the
+   * cache's first build step itself they made a long task of 400–700 ms (bench/heavy.mjs
+   * --profile: getProgramInfoLog). Without KHR_parallel_shader_compile (SwiftShader has none)
+   * the compile goes on in the GPU process; the first use, a second later at least (views.js
+   * CACHE_IDLE_MS), finds it done. */
   let playbackWarm = false;
   function warmPlayback(allMasks) {
     if (playbackWarm) return;
     playbackWarm = true;
     const quads = new THREE.Scene();
-    for (const mat of [fillMat, compMat]) quads.add(new THREE.Mesh(quad.geometry, mat));
+    for (const mat of [fillMat, overMat]) quads.add(new THREE.Mesh(quad.geometry, mat));
     renderer.compile(quads, ortho);
-    const glass = allOf(allMasks, 'glass');
-    withPeelMaterials({ ranks: new Map() }, glass, () => renderer.compile(scene, camera));
-    // The quads' first use (three.js then asks WebGL for the program's uniforms, a call that
+    withPeelMaterials({ ranks: new Map() }, allOf(allMasks, 'glass'), () => renderer.compile(scene, camera));
+    const moving = allOf(allMasks, 'moving');
+    withVariants(objectsOf(moving), layeredOf, () => renderer.compile(scene, camera));
+    // The programs' first use (three.js then asks WebGL for a program's uniforms, a call that
     // waits for the GPU process to finish all it was given) half a second later, on one pixel:
     // made by the first composite, it waited 350 ms behind the frames queued before it (the
-    // 100,001-frame scene's first Play, bench/heavy.mjs profiled from the click).
-    // The moving objects' render states too (SwiftShader makes them at their first draw): into
-    // targets of one pixel in M's formats, multisampled or not (composite), and the arrows into
-    // one in the canvas's.
+    // 100,001-frame scene's first Play, bench/heavy.mjs profiled from the click). The render
+    // states too (SwiftShader makes them at their first draw): the moving objects into a target
+    // of one pixel in M's formats and onto the canvas (behind a depth of 0 there: nothing
+    // drawn), the arrows into one in the canvas's, M over A with nothing covered.
     setTimeout(() => {
       if (!views[0]) return;
-      const moving = allOf(allMasks, 'moving');
-      fillMat.uniforms.tDepth.value = null;
-      fillQuad.layers.mask = moving;
-      for (const [opts, mask] of [
-        [{ samples: 4, depth: true }, moving],
-        [{ depth: true }, moving],
-        [{}, allOf(allMasks, 'overlay')],
-      ]) {
-        const rt = target(1, 1, opts);
-        fillQuad.visible = mask === moving;
-        renderInto(rt, mask);
-        fillQuad.visible = false;
-        rt.dispose();
-      }
+      const none = { B: { depthTexture: null }, L: [] };
+      const masks = { moving };
+      const rt = target(1, 1, { samples: 4 });
+      renderer.setRenderTarget(rt);
+      renderer.clear();
+      const auto = renderer.autoClear;
+      renderer.autoClear = false;
+      renderMoving(none, masks, _origin.set(0, 0));
       renderer.setRenderTarget(null);
       renderer.setViewport(0, 0, 1, 1);
       renderer.setScissor(0, 0, 1, 1);
-      compMat.uniforms.tM.value = null; // nothing covered: every fragment is discarded
-      drawQuad(compMat);
+      renderMoving(none, masks, _origin);
+      overMat.uniforms.tM.value = null; // nothing covered: every fragment is discarded
+      drawQuad(overMat);
+      renderer.autoClear = auto;
+      rt.dispose();
+      const flat = target(1, 1);
+      renderInto(flat, allOf(allMasks, 'overlay'));
+      flat.dispose();
+      renderer.setRenderTarget(null);
     }, 500);
   }
 

@@ -1,5 +1,5 @@
 // The compositor's GLSL (compositor.js): the quad's vertex shader, the copy, the depth fill and
-// the composite of the moving objects under the depth-peeled layers.
+// the moving objects over the static layer, and their colour under the depth-peeled layers.
 
 /** Depth-peeled layers of the transparent static objects kept per view. */
 export const PEELS = 4;
@@ -14,21 +14,30 @@ void main() { gl_FragColor = texture2D(tSrc, vUv); }`;
 export const DEPTH_FILL = `uniform sampler2D tDepth; uniform vec2 uOrigin;
 void main() { gl_FragDepth = texelFetch(tDepth, ivec2(gl_FragCoord.xy - uOrigin), 0).x; }`;
 
-// The moving objects' colour (M) under the peeled layers nearer than them, with M's coverage as
-// alpha (blended over A). A layer texel: (colour as r·65536 + g·256 + b, alpha, depth, –).
-export const COMPOSITE = `uniform sampler2D tM; uniform sampler2D tMDepth; uniform sampler2D tL[${PEELS}];
-uniform vec2 uOrigin;
+// M (the moving objects, drawn under the layers in front of them: LAYERED) over A: its
+// colour with its coverage as alpha.
+export const OVER = `uniform sampler2D tM; uniform vec2 uOrigin;
 void main() {
-  ivec2 p = ivec2(gl_FragCoord.xy - uOrigin);
-  vec4 m = texelFetch(tM, p, 0);
+  vec4 m = texelFetch(tM, ivec2(gl_FragCoord.xy - uOrigin), 0);
   if (m.a <= 0.0) discard;
-  float dm = texelFetch(tMDepth, p, 0).x;
-  // The layers in front of M, in draw order: sort key rank + ½(1 − depth) (far first on a tie).
+  gl_FragColor = vec4(m.rgb / m.a, m.a);
+}`;
+
+// underLayers(c, depth): colour c of a moving object's fragment at `depth` under the peeled
+// layers in front of it, blended in draw order (variants.js layeredOf). A layer texel: (colour
+// as r·65536 + g·256 + b, as the canvas holds it; alpha; depth; draw rank). Reading a layer only
+// where the one before is in front (exact: peeling leaves the layers after an empty one empty)
+// made it slower in SwiftShader (README): all are read.
+export const LAYERED = `uniform sampler2D tLayers[${PEELS}]; uniform vec2 uLayerOrigin;
+vec3 underLayers(vec3 c, float dm) {
+  c = clamp(c, 0.0, 1.0);
+  ivec2 p = ivec2(gl_FragCoord.xy - uLayerOrigin);
+  // The layers in front, in draw order: sort key rank + ½(1 − depth) (far first on a tie).
   vec4 l[${PEELS}];
   float k[${PEELS}];
 ${Array.from(
   { length: PEELS },
-  (_, i) => `  l[${i}] = texelFetch(tL[${i}], p, 0);
+  (_, i) => `  l[${i}] = texelFetch(tLayers[${i}], p, 0);
   k[${i}] = l[${i}].y > 0.0 && l[${i}].z < dm ? l[${i}].w + 0.5 * (1.0 - l[${i}].z) : 1e9;
 `,
 ).join('')}${[
@@ -45,13 +54,12 @@ ${Array.from(
   }
 `,
   )
-  .join('')}  vec3 c = m.rgb / m.a;
-${Array.from(
+  .join('')}${Array.from(
   { length: PEELS },
   (
     _,
     i,
   ) => `  if (k[${i}] < 1e8) c = mix(c, mod(floor(l[${i}].x / vec3(65536.0, 256.0, 1.0)), 256.0) / 255.0, l[${i}].y);
 `,
-).join('')}  gl_FragColor = vec4(c, m.a);
+).join('')}  return c;
 }`;

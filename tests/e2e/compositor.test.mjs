@@ -1,0 +1,92 @@
+// Playback frames (compositor.js composite: the moving objects over the cached static layer,
+// under the depth-peeled transparent surfaces) against the full render of the same frame, as
+// drawn normally (multisampled) and while playback lags (straight onto the canvas). The presets
+// have arms inside or behind their transparent surfaces: a surface in front of an arm that the
+// composite left out tints an arm's pixels differently (seen: 2.0–3.8 % of the pixels off by
+// more than 8 of 255 with the layers left out, against 0.3–0.8 % from the edges' antialiasing).
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { useBrowser, choosePreset } from './harness.mjs';
+
+let page, errors;
+useBrowser((s) => ({ page, errors } = s), { open: true });
+
+/** Draw frames p and f by `mode` after a full render of p − 1 (as playback does) and compare the
+ * result with the full render of `f`: `over`, the share of pixels whose largest channel
+ * difference exceeds 8 of 255; `moved`, the share that differ clearly between frames p and f;
+ * `left`, the share of those that are off (p's objects left over, f's not drawn). */
+function compare(p, f, mode) {
+  return page.evaluate(
+    ([p, f, mode]) => {
+      const R = window.__velocurveRender;
+      const gl = document.getElementById('gl');
+      const read = () => {
+        const c = document.createElement('canvas');
+        c.width = gl.width;
+        c.height = gl.height;
+        const ctx = c.getContext('2d');
+        ctx.drawImage(gl, 0, 0);
+        return ctx.getImageData(0, 0, c.width, c.height).data;
+      };
+      // Drawn and read in one task (an animation frame in between could draw again).
+      R.setFrame(f);
+      R.drawAs('full');
+      const full = read();
+      // Two playback frames after a full one: the second redraws only where the moving objects
+      // are and were at the first (what it leaves of the first shows).
+      R.setFrame(p - 1);
+      R.drawAs('full');
+      R.setFrame(p);
+      if (!R.drawAs(mode)) return { error: `could not draw by ${mode}` };
+      R.setFrame(f);
+      R.drawAs(mode);
+      const shown = read();
+      // Frame p in full, to be sure the moving objects moved (else the test proves nothing).
+      R.setFrame(p);
+      R.drawAs('full');
+      const atP = read();
+      const off = (x, y, i) => Math.max(...[0, 1, 2].map((k) => Math.abs(x[i + k] - y[i + k])));
+      let over = 0;
+      let moved = 0;
+      let left = 0;
+      for (let i = 0; i < full.length; i += 4) {
+        const wrong = off(full, shown, i) > 8;
+        if (wrong) over++;
+        // Where frame p differs from f, clearly: the moving objects were or are there.
+        if (off(full, atP, i) > 24) {
+          moved++;
+          if (wrong) left++;
+        }
+      }
+      const n = full.length / 4;
+      return { over: (100 * over) / n, moved: (100 * moved) / n, left: (100 * left) / Math.max(moved, 1) };
+    },
+    [p, f, mode],
+  );
+}
+
+for (const preset of ['sphere-plane', 'torus-plane', 'viviani']) {
+  test(`${preset}: playback frames look like the full render of the frame`, async () => {
+    await choosePreset(page, preset);
+    await page.waitForFunction(() => window.__velocurveRender.stats.cacheReady, null, { timeout: 60000 });
+    const count = await page.evaluate(() => window.__velocurve.state.count);
+    // A frame after the next one (as playback shows them), and one a third of the motion on:
+    // there, what the first frame drew must be gone (seen left over without the previous
+    // frame's box redrawn: 20–53 % of the moved pixels off, against 7–9 % at the edges).
+    const f = Math.floor(count / 3);
+    for (const [p, far] of [
+      [f - 2, false],
+      [f - Math.floor(count / 3) + 1, true],
+    ]) {
+      for (const mode of ['composite', 'composite-single']) {
+        const r = await compare(p, f, mode);
+        assert.equal(r.error, undefined, r.error);
+        const what = `${mode}, frames ${p} → ${f}`;
+        assert.ok(r.moved > 0.5, `${what}: the arms moved (${r.moved.toFixed(2)} % of the pixels)`);
+        assert.ok(r.over < 1.5, `${what}: ${r.over.toFixed(2)} % of the pixels off by more than 8`);
+        if (far) assert.ok(r.left < 14, `${what}: ${r.left.toFixed(1)} % of the moved pixels off`);
+      }
+    }
+    assert.deepEqual(errors, []);
+  });
+}
