@@ -216,3 +216,54 @@ test('playback that passes over frames draws the moving objects without multisam
   });
   assert.deepEqual(errors, []);
 });
+
+test('a frame one slow draw made late is shown late, not skipped; playback keeps real time', async () => {
+  // 10 frames/s (100 ms apart) while every fourth animation frame is made to take 130 ms: such
+  // a gap spans two frame boundaries 4 times in 10, though the frames come fast enough on
+  // average (seen skipping frames 6 times in 3 s without the catch-up of timeline.js).
+  const r = await revision(page);
+  await page.locator('[data-tl=fps]').fill('10');
+  await page.locator('[data-tl=fps]').press('Enter');
+  await waitForRecompute(page, r);
+  await page.getByRole('slider', { name: 'Frame' }).evaluate((el) => {
+    el.value = '0';
+    el.dispatchEvent(new Event('input', { bubbles: true }));
+  });
+  await page.waitForFunction(() => window.__velocurveRender.stats.cacheReady, null, { timeout: 30000 });
+  await page.evaluate(() => {
+    window.__slow = true;
+    let n = 0;
+    const f = () => {
+      if (!window.__slow) return;
+      const t = performance.now();
+      if (++n % 4 === 0) while (performance.now() - t < 130);
+      requestAnimationFrame(f);
+    };
+    requestAnimationFrame(f);
+  });
+  await page.getByRole('button', { name: 'Play', exact: true }).click();
+  // Past the first frames of playback (the first draws the whole views).
+  await page.waitForTimeout(800);
+  await recordShownFrames(page);
+  await page.waitForTimeout(3000);
+  const [all, count] = await page.evaluate(() => [window.__shown, window.__velocurve.state.count]);
+  // One record per frame shown (a test before may have left an observer of its own).
+  const shown = all.filter(([f], i) => i === 0 || f !== all[i - 1][0]);
+  await page.evaluate(() => (window.__slow = false));
+  await page.getByRole('button', { name: 'Pause', exact: true }).click();
+  const list = shown.map(([f]) => f).join(' ');
+  assert.ok(shown.length > 20, `${shown.length} frames shown in 3 s: ${list}`);
+  const steps = shown.slice(1).map(([f], i) => (f - shown[i][0] + count) % count);
+  assert.deepEqual(
+    steps.filter((s) => s !== 1),
+    [],
+    `every frame shown in turn: ${list}`,
+  );
+  // Real time: no frame shown more than two frame periods after it was due, counted from the
+  // first frame recorded (itself due at most a period before).
+  const t0 = shown[0][1];
+  let late = 0;
+  for (let i = 1; i < shown.length; i++) late = Math.max(late, (shown[i][1] - t0) / 1000 - i / 10);
+  assert.ok(late < 0.3, `a frame shown ${(late * 1000).toFixed(0)} ms after due: ${list}`);
+  assert.deepEqual(errors, []);
+});

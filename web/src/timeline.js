@@ -2,9 +2,10 @@
 // scene's fps and duration. Space plays/pauses and ← → step one frame when the focus is on the
 // page itself, the views or the frame slider; on any other control Space and Enter press that
 // control, as everywhere. tick(now) runs in the render loop and calls onFrame(n, lagging) only
-// when the frame changes (lagging: playback passed over frames it could have shown), onPause(n)
-// when playback stops. fps and duration are sent as typed (onTiming(key, text)); the core says
-// what is wrong with a bad value, next to its input.
+// when the frame changes (lagging: playback is more than a frame late, the drawing lags),
+// onPause(n) when playback stops. Playback keeps real time; a frame due less than two frame
+// periods ago is still shown rather than passed over (CATCH_UP). fps and duration are sent as
+// typed (onTiming(key, text)); the core says what is wrong with a bad value, next to its input.
 
 /** Where the playback keys act: the page body, the 3D views, the frame slider. */
 function playbackTarget(t) {
@@ -12,6 +13,9 @@ function playbackTarget(t) {
   if (t.id === 'gl') return true;
   return t.matches?.('input[type="range"][data-tl="slider"]') ?? false;
 }
+
+/** How late (in frame periods) a frame may be shown during playback instead of passed over. */
+const CATCH_UP = 2;
 
 export function createTimeline(root, { onFrame, onTiming, onPause = () => {} }) {
   const el = (name) => root.querySelector(`[data-tl=${name}]`);
@@ -47,7 +51,7 @@ export function createTimeline(root, { onFrame, onTiming, onPause = () => {} }) 
   let skipping = '';
 
   const FIGURE_SPACE = '\u2007';
-  /** `lagging`: playback passed over frames the display could have shown (see tick). */
+  /** `lagging`: playback is more than a frame late (see tick). */
   function showFrame(lagging = false) {
     slider.value = String(frame);
     const last = String(count - 1);
@@ -115,20 +119,30 @@ export function createTimeline(root, { onFrame, onTiming, onPause = () => {} }) 
     const dt = (now - last) / 1000;
     last = now;
     clock += dt * parseFloat(rate.value);
-    let f = Math.floor(clock * fps + 1e-9);
+    // The frame due now, counted on from this loop's frame 0 (past the last frame: the next
+    // loop's).
+    const due = Math.floor(clock * fps + 1e-9);
+    if (due === frame) return;
+    // Frames passed over although the display could show each one (a scene rate within
+    // 60/s): the drawing lags (views.js then draws playback frames cheaper).
+    const lagging = due > frame + 1 && fps * parseFloat(rate.value) <= 60;
+    // A frame due less than CATCH_UP frame periods ago is still shown rather than passed over,
+    // as a video player does: one slow draw then delays frames instead of dropping one (on
+    // software WebGL a 24 fps scene's draws take two to four display refreshes, and a draw of
+    // three, 50 ms, spans two frame boundaries one time in five). Playback lags real time by at
+    // most that; a drawing too slow on average still skips frames to keep it.
+    let f = lagging && clock * fps - (frame + 1) < CATCH_UP ? frame + 1 : due;
     if (f > count - 1) {
       if (loop.checked && count > 1) {
-        clock %= count / fps;
-        f = Math.floor(clock * fps);
+        const loops = Math.floor(f / count);
+        clock -= (loops * count) / fps;
+        f -= loops * count;
       } else {
         f = count - 1;
         setPlaying(false);
       }
     }
     if (f !== frame) {
-      // Frames passed over although the display could show each one (a scene rate within
-      // 60/s): the drawing lags (views.js then draws playback frames cheaper).
-      const lagging = f > frame + 1 && fps * parseFloat(rate.value) <= 60;
       frame = f;
       countShown(now);
       showFrame(lagging);

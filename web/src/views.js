@@ -236,7 +236,7 @@ export function createViews(
   /** Something static changed (a scene, a display setting, the theme): draw everything again. */
   const invalidate = () => changed();
   /** Only the frame changed (playback, scrubbing): the moving objects moved. `lagging`: playback
-   * passed over frames it could have shown. */
+   * is more than a frame late (timeline.js). */
   function invalidateFrame(lagging = false) {
     frameDirty = true;
     lastFrameChange = performance.now();
