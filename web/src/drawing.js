@@ -5,8 +5,15 @@ import * as THREE from 'three';
 import { layout } from './layout.js';
 import { countUnreached, records } from './records.js';
 
-/** When a stage has taken more than SLICE_MS the next one waits for the next task. */
+/** A stage starts in a task of its own once the stages before it in this task took `sliceMs`:
+ * a task then holds at most that and one stage. SLICE_MS for most bundles, whose stages take a
+ * few ms each; HEAVY_SLICE_MS for bundles of more than HEAVY_COUNT samples per sequence, whose
+ * heaviest stages (a 100,001-frame scene's markers of one sequence, a plot, the camera
+ * framing) take 25–45 ms: at 20 ms a light stage and a heavy one shared a task of 50–70 ms.
+ * (4 ms for every bundle drew fewer results a second while dragging a slider: 7.3 → 6.5.) */
 export const SLICE_MS = 20;
+export const HEAVY_SLICE_MS = 4;
+export const HEAVY_COUNT = 20000;
 
 const nextTask = () =>
   globalThis.scheduler?.yield ? globalThis.scheduler.yield() : new Promise((r) => setTimeout(r, 0));
@@ -15,15 +22,15 @@ const nextTask = () =>
  * has taken SLICE_MS, so that a heavy scene (100,001 frames per sequence) does not hold the main
  * thread for one long task (issue 15: no long task over 50 ms; the soak's 200 ms). Stops, and
  * resolves false, when `superseded()` says a newer bundle is being drawn; else resolves true. */
-export async function runInSlices(stages, superseded) {
+export async function runInSlices(stages, superseded, sliceMs = SLICE_MS) {
   let t = performance.now();
   for (const stage of stages) {
-    stage();
-    if (performance.now() - t > SLICE_MS) {
+    if (performance.now() - t > sliceMs) {
       await nextTask();
       if (superseded()) return false;
       t = performance.now();
     }
+    stage();
   }
   return true;
 }

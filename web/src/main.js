@@ -29,7 +29,16 @@ import { applyArcTable } from './arcTable.js';
 import { wireTeaching } from './teaching.js';
 import { createProgress } from './progress.js';
 import { unreachedMask } from './records.js';
-import { runInSlices, statusText, boxWarningText, markerRadius, framingPoints } from './drawing.js';
+import {
+  runInSlices,
+  SLICE_MS,
+  HEAVY_SLICE_MS,
+  HEAVY_COUNT,
+  statusText,
+  boxWarningText,
+  markerRadius,
+  framingPoints,
+} from './drawing.js';
 
 const $ = (id) => document.getElementById(id);
 const body = document.body;
@@ -248,10 +257,11 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
   }
 
   // ---- drawing a bundle ------------------------------------------------------------------
-  // A bundle is drawn in stages, in tasks of about 20 ms (drawing.js runInSlices); a newer
-  // bundle drawn meanwhile supersedes the rest. While a bundle is being drawn the page stays
-  // busy (body[data-busy]) and playback holds its frame (the arms and the timeline would not
-  // agree on the frame count half-way).
+  // A bundle is drawn in stages, a task holding a few ms of light stages and at most one heavy
+  // one (drawing.js runInSlices); a newer bundle drawn meanwhile supersedes the rest. While a
+  // bundle is being drawn the page stays busy (body[data-busy]), playback holds its frame (the
+  // arms and the timeline would not agree on the frame count half-way) and the views draw
+  // nothing (see the animation loop).
   let lastBounds = '';
   function showIdle() {
     if (!drawing) body.dataset.busy = String(client.busy);
@@ -262,7 +272,8 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
     drawing = true;
     body.dataset.busy = 'true';
     try {
-      await runInSlices(drawStages(b, reframe), () => token !== drawToken);
+      const slice = b.count > HEAVY_COUNT ? HEAVY_SLICE_MS : SLICE_MS;
+      await runInSlices(drawStages(b, reframe, token === 1), () => token !== drawToken, slice);
     } finally {
       if (token === drawToken) {
         drawing = false;
@@ -272,12 +283,12 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
   }
 
   /** The stages of drawing bundle `b` (see draw). */
-  function drawStages(b, reframe) {
+  function drawStages(b, reframe, first) {
     const s = b.scene;
     let start;
     return [
       () => drawGeometry(b),
-      () => placeMarkers(b),
+      ...markerStages(b),
       () => {
         // The start marker: where the motion starts, the typed point projected onto the curve.
         start = b.velocity.positions.subarray(0, 3);
@@ -290,7 +301,7 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
         }
         overlay.setFrames(b.linear.frames, b.velocity.frames, b.radius);
       },
-      () => plots.setData(b),
+      ...plots.dataStages(b),
       () => {
         limits.setData(b, b.scene);
         editor.setProfile(s.speed, s.duration);
@@ -321,6 +332,10 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
         // The stages after the first changed the static scene too (markers, arms, points): a
         // static layer cached in between (views.js, after a second without change) is stale.
         views.invalidate();
+        // A scene loaded (a preset, a file) is drawn at full quality at once; an edit may be one
+        // of a burst (a slider drag): views.js decides. Not the page's first scene: its first
+        // frame stays the fast one, whose programs the start-up warmed (startup.test.mjs).
+        if (reframe && !first) views.settle();
         timeline.setTiming(b.count, s.fps, s.duration);
         timeline.showTiming(session.draft.fps, session.draft.duration);
         drawing = false; // onFrame waits while a bundle is drawn: this is the stage that shows it
@@ -356,8 +371,11 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
     b.radius = 0.5 * Math.hypot(x1 - x0, y1 - y0, z1 - z0);
   }
 
-  function placeMarkers(b) {
-    const r = markerRadius(b, display.markerSize);
+  /** The markers of both sequences and the ghosts, as stages (each sequence's markers of a
+   * 100,001-frame scene take 25–30 ms: one stage for both was a long task). */
+  function markerStages(b) {
+    // Their size once the stages before have placed the bundle (drawGeometry: b.radius).
+    let r = 0;
     // Red: a target out of the arm's reach, or a frame over a limit.
     const red = (arm, seq) => {
       const a = unreachedMask(arm, b.count);
@@ -366,9 +384,17 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
       if (a) for (let i = 0; i < v.length; i++) v[i] |= a[i];
       return v;
     };
-    objects.setMarkers('linear', b.linear.positions, r, red(b.linear.arm, 1));
-    objects.setMarkers('velocity', b.arc ?? b.velocity.positions, r, red(b.velocity.arm, 0));
-    objects.setGhosts(b.exact, r * 1.25);
+    return [
+      () => {
+        r = markerRadius(b, display.markerSize);
+        objects.setMarkers('linear', b.linear.positions, r, red(b.linear.arm, 1));
+      },
+      () => objects.setMarkers('velocity', b.arc ?? b.velocity.positions, r, red(b.velocity.arm, 0)),
+      () => objects.setGhosts(b.exact, r * 1.25),
+    ];
+  }
+  function placeMarkers(b) {
+    for (const stage of markerStages(b)) stage();
   }
 
   /** Fit the camera to what matters: the curve inside the bounds, the samples, the arm. */
@@ -565,8 +591,13 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
     const measured = Boolean(window.__vcProbe);
     views.renderer.setAnimationLoop((now) => {
       const t0 = performance.now();
-      if (!drawing) timeline.tick(now);
-      views.update();
+      // Half-way through drawing a bundle nothing is drawn: a frame of the half-drawn scene
+      // cost the GPU what the finished one does (300–500 ms in software WebGL), and the
+      // finished one then waited behind it.
+      if (!drawing) {
+        timeline.tick(now);
+        views.update();
+      }
       if (measured) performance.measure('velocurve:frame', { start: t0, end: performance.now() });
       if (first) {
         first = false;

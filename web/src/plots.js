@@ -14,6 +14,13 @@ import {
 } from './plotkit.js';
 import { layout } from './layout.js';
 
+/** The largest of `a` and 0. */
+function maxOf(a) {
+  let m = 0;
+  for (let i = 0; i < a.length; i++) if (a[i] > m) m = a[i];
+  return m;
+}
+
 function dots(ctx, f, xs, ys, color, r = 2) {
   ctx.fillStyle = color;
   const n = Math.min(xs.length, ys.length);
@@ -27,7 +34,7 @@ function dots(ctx, f, xs, ys, color, r = 2) {
 }
 
 export function createPlots(canvasV, canvasDs, canvasErr) {
-  let data = null; // {speed, tV, vV, tL, vLin, chordV, chordL, length, duration}: see setData
+  let data = null; // {speed, tV, vV, tL, vLin, chordV, chordL, chordMax, length, duration, …}: see computeData
   let fV = null;
   let fD = null;
   let cursorT = 0;
@@ -62,9 +69,7 @@ export function createPlots(canvasV, canvasDs, canvasErr) {
 
   const plotD = createLayeredCanvas(canvasDs, (ctx, w, h) => {
     if (!data) return;
-    const { chordV, chordL, tV, duration } = data;
-    let m = 0;
-    for (const c of [chordV, chordL]) for (let i = 0; i < c.length; i++) m = Math.max(m, c[i]);
+    const { chordV, chordL, tV, duration, chordMax: m } = data;
     fD = frameOf(rectOf(w, h), 0, duration, 0, m > 0 ? m * 1.2 : 1);
     drawAxes(ctx, fD, { title: 'Δs per frame', xLabel: 't [s]' });
     for (const [c, color] of [
@@ -147,7 +152,15 @@ export function createPlots(canvasV, canvasDs, canvasErr) {
   plotE.overlay = (ctx) => fE && drawCursor(ctx, fE, cursorT);
 
   /** New data from a bundle. */
+  /** Show `bundle`'s data. */
   function setData(bundle) {
+    computeData(bundle);
+    plotV.redraw();
+    plotD.redraw();
+    if (data.errT) plotE.redraw();
+  }
+
+  function computeData(bundle) {
     const { velocity, linear, speed, length, scene } = bundle;
     const fe = bundle.frameErrors;
     const E = layout.errors;
@@ -175,15 +188,28 @@ export function createPlots(canvasV, canvasDs, canvasErr) {
       vLin,
       chordV: velocity.chord,
       chordL: linear.chord,
+      // The Δs plot's scale, here (the data's stage) rather than in the plot's own (a
+      // 100,001-frame scene's plot stage came to 50 ms).
+      chordMax: Math.max(maxOf(velocity.chord), maxOf(linear.chord)),
       length,
       duration: scene.duration,
       errT,
       logP,
       logS,
     };
-    plotV.redraw();
-    plotD.redraw();
-    if (hasErr) plotE.redraw();
+  }
+
+  /** The plots of `bundle`, as stages: its data, then each plot drawn (a 100,001-frame scene's
+   * plots took 55–60 ms together, a long task). */
+  function dataStages(bundle) {
+    return [
+      () => {
+        computeData(bundle);
+        plotV.redraw();
+      },
+      () => plotD.redraw(),
+      () => data.errT && plotE.redraw(),
+    ];
   }
 
   function setTime(t) {
@@ -193,5 +219,5 @@ export function createPlots(canvasV, canvasDs, canvasErr) {
     if (data?.errT) plotE.present();
   }
 
-  return { setData, setTime };
+  return { setData, dataStages, setTime };
 }

@@ -165,30 +165,46 @@ export function createViews(
     _upv.crossVectors(VIEW_DIR, _right).normalize();
     const tv = Math.tan(THREE.MathUtils.degToRad(camera.fov) / 2) * 0.8;
     const th = tv * camera.aspect;
+    // The view frame's axes as numbers: the loops below run over up to ~25,000 points (a
+    // 100,001-frame scene), and Vector3 calls made that a 40-ms task. The re-aiming passes read
+    // every `step`-th point (at most ~4,000 in all); the last pass, the fit itself, reads all.
+    const total = arrays.reduce((n, a) => n + Math.floor(a.length / 3), 0);
+    const coarse = Math.max(1, Math.ceil(total / 4000));
+    const { x: wx, y: wy, z: wz } = VIEW_DIR;
+    const { x: rx, y: ry, z: rz } = _right;
+    const { x: ux, y: uy, z: uz } = _upv;
     // The nearest distance at which every point fits, then re-aim at the middle of what the
     // camera sees (slopes x/(D − w), y/(D − w) in the view frame) and fit again.
     let dist = 0;
     for (let pass = 0; pass < 4; pass++) {
       dist = 0;
+      const { x: cx, y: cy, z: cz } = center;
+      const step = 3 * (pass === 3 ? 1 : coarse);
       for (const a of arrays) {
-        for (let i = 0; i + 2 < a.length; i += 3) {
-          _p.fromArray(a, i).sub(center);
-          const w = _p.dot(VIEW_DIR);
-          dist = Math.max(dist, w + Math.abs(_p.dot(_right)) / th, w + Math.abs(_p.dot(_upv)) / tv);
+        for (let i = 0; i + 2 < a.length; i += step) {
+          const px = a[i] - cx;
+          const py = a[i + 1] - cy;
+          const pz = a[i + 2] - cz;
+          const w = px * wx + py * wy + pz * wz;
+          const r = Math.abs(px * rx + py * ry + pz * rz);
+          const u = Math.abs(px * ux + py * uy + pz * uz);
+          dist = Math.max(dist, w + r / th, w + u / tv);
         }
       }
       if (pass === 3) break;
       let [x0, x1, y0, y1] = [Infinity, -Infinity, Infinity, -Infinity];
       for (const a of arrays) {
-        for (let i = 0; i + 2 < a.length; i += 3) {
-          _p.fromArray(a, i).sub(center);
-          const depth = Math.max(dist - _p.dot(VIEW_DIR), 1e-9);
-          const sx = _p.dot(_right) / depth;
-          const sy = _p.dot(_upv) / depth;
-          x0 = Math.min(x0, sx);
-          x1 = Math.max(x1, sx);
-          y0 = Math.min(y0, sy);
-          y1 = Math.max(y1, sy);
+        for (let i = 0; i + 2 < a.length; i += step) {
+          const px = a[i] - cx;
+          const py = a[i + 1] - cy;
+          const pz = a[i + 2] - cz;
+          const depth = Math.max(dist - (px * wx + py * wy + pz * wz), 1e-9);
+          const sx = (px * rx + py * ry + pz * rz) / depth;
+          const sy = (px * ux + py * uy + pz * uz) / depth;
+          if (sx < x0) x0 = sx;
+          if (sx > x1) x1 = sx;
+          if (sy < y0) y0 = sy;
+          if (sy > y1) y1 = sy;
         }
       }
       center.addScaledVector(_right, ((x0 + x1) / 2) * dist).addScaledVector(_upv, ((y0 + y1) / 2) * dist);
@@ -235,6 +251,11 @@ export function createViews(
 
   /** Something static changed (a scene, a display setting, the theme): draw everything again. */
   const invalidate = () => changed();
+  /** The last change ends its burst (a scene loaded, not an edit while dragging): the next frame
+   * draws at full quality instead of fast then full REST_MS later. */
+  function settle() {
+    prevChange = -Infinity;
+  }
   /** Only the frame changed (playback, scrubbing): the moving objects moved. `lagging`: playback
    * is more than a frame late (timeline.js). */
   function invalidateFrame(lagging = false) {
@@ -443,6 +464,7 @@ export function createViews(
     render,
     update,
     invalidate,
+    settle,
     invalidateFrame,
     compile,
     warm,
