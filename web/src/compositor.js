@@ -24,8 +24,8 @@
 //   onto the canvas with B's depth filled in there. The arrows are drawn last, as in a full
 //   render (they ignore depth). The surfaces over an arm behind them are blended as in a full
 //   render (except the order of two fragments of one object and face at one pixel, e.g. a torus
-//   seen edge-on, taken far to near), and a
-//   frame costs a few textured quads instead of the surfaces' triangles.
+//   seen edge-on, taken far to near), and a frame costs a few textured quads and the moving
+//   objects' triangles instead of the surfaces' triangles.
 //
 // Render targets hold the colour exactly as the canvas would (sRGB-encoded bytes, blending in
 // that space): three.js writes a render target's colour in linear space unless it is an XR

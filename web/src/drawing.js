@@ -3,7 +3,7 @@
 // the status line, the box warning, the markers' size, the points the camera frames.
 import * as THREE from 'three';
 import { layout } from './layout.js';
-import { countUnreached, records } from './records.js';
+import { countUnreached, records, unreachedMask } from './records.js';
 
 /** A stage starts in a task of its own once the stages before it in this task took `sliceMs`:
  * a task then holds at most that and one stage. SLICE_MS for most bundles, whose stages take a
@@ -14,6 +14,8 @@ import { countUnreached, records } from './records.js';
 export const SLICE_MS = 20;
 export const HEAVY_SLICE_MS = 4;
 export const HEAVY_COUNT = 20000;
+/** runInSlices' slice for a bundle of `count` samples per sequence. */
+export const sliceFor = (count) => (count > HEAVY_COUNT ? HEAVY_SLICE_MS : SLICE_MS);
 
 const nextTask = () =>
   globalThis.scheduler?.yield ? globalThis.scheduler.yield() : new Promise((r) => setTimeout(r, 0));
@@ -86,6 +88,30 @@ export function boxWarningText(b) {
 export function markerRadius(b, markerSize) {
   const step = Math.abs(b.length) / Math.max(b.count - 1, 1);
   return Math.min(Math.max(step * 0.2, b.radius * 0.005), b.radius * 0.02) * markerSize;
+}
+
+/** The markers of both sequences and the ghosts of bundle `b`, as stages (each sequence's
+ * markers of a 100,001-frame scene take 25–30 ms: one stage for both was a long task), red
+ * where a target is out of the arm's reach or a frame over a limit (`violationMask(b, seq)`,
+ * limits.js); `objects`: objects.js; `size()`: the display's marker size. Their radius is read
+ * when the first stage runs, once the stages before have placed the bundle (b.radius). */
+export function markerStagesOf(b, objects, violationMask, size) {
+  let r = 0;
+  const red = (arm, seq) => {
+    const a = unreachedMask(arm, b.count);
+    const v = violationMask(b, seq);
+    if (!v) return a;
+    if (a) for (let i = 0; i < v.length; i++) v[i] |= a[i];
+    return v;
+  };
+  return [
+    () => {
+      r = markerRadius(b, size());
+      objects.setMarkers('linear', b.linear.positions, r, red(b.linear.arm, 1));
+    },
+    () => objects.setMarkers('velocity', b.arc ?? b.velocity.positions, r, red(b.velocity.arm, 0)),
+    () => objects.setGhosts(b.exact, r * 1.25),
+  ];
 }
 
 /** The points the camera frames (flat xyz arrays): the curve inside the bounds, the samples,

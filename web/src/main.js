@@ -28,15 +28,12 @@ import { PAGE_METHOD } from './panel.js';
 import { applyArcTable } from './arcTable.js';
 import { wireTeaching } from './teaching.js';
 import { createProgress } from './progress.js';
-import { unreachedMask } from './records.js';
 import {
   runInSlices,
-  SLICE_MS,
-  HEAVY_SLICE_MS,
-  HEAVY_COUNT,
+  sliceFor,
   statusText,
   boxWarningText,
-  markerRadius,
+  markerStagesOf,
   framingPoints,
 } from './drawing.js';
 
@@ -272,8 +269,7 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
     drawing = true;
     body.dataset.busy = 'true';
     try {
-      const slice = b.count > HEAVY_COUNT ? HEAVY_SLICE_MS : SLICE_MS;
-      await runInSlices(drawStages(b, reframe, token === 1), () => token !== drawToken, slice);
+      await runInSlices(drawStages(b, reframe, token === 1), () => token !== drawToken, sliceFor(b.count));
     } finally {
       if (token === drawToken) {
         drawing = false;
@@ -371,27 +367,8 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
     b.radius = 0.5 * Math.hypot(x1 - x0, y1 - y0, z1 - z0);
   }
 
-  /** The markers of both sequences and the ghosts, as stages (each sequence's markers of a
-   * 100,001-frame scene take 25–30 ms: one stage for both was a long task). */
   function markerStages(b) {
-    // Their size once the stages before have placed the bundle (drawGeometry: b.radius).
-    let r = 0;
-    // Red: a target out of the arm's reach, or a frame over a limit.
-    const red = (arm, seq) => {
-      const a = unreachedMask(arm, b.count);
-      const v = limits.violationMask(b, seq);
-      if (!v) return a;
-      if (a) for (let i = 0; i < v.length; i++) v[i] |= a[i];
-      return v;
-    };
-    return [
-      () => {
-        r = markerRadius(b, display.markerSize);
-        objects.setMarkers('linear', b.linear.positions, r, red(b.linear.arm, 1));
-      },
-      () => objects.setMarkers('velocity', b.arc ?? b.velocity.positions, r, red(b.velocity.arm, 0)),
-      () => objects.setGhosts(b.exact, r * 1.25),
-    ];
+    return markerStagesOf(b, objects, limits.violationMask, () => display.markerSize);
   }
   function placeMarkers(b) {
     for (const stage of markerStages(b)) stage();
