@@ -36,11 +36,22 @@ function follow(p, mat) {
   return p;
 }
 
-const peels = new WeakMap();
-export function peelOf(mat) {
-  let p = peels.get(mat);
+/** `mat`'s copy in `cache`, made once: a clone given `patch(copy)` (its onBeforeCompile) and the
+ * program key `key`. */
+function copyOf(cache, mat, key, patch) {
+  let p = cache.get(mat);
   if (!p) {
     p = mat.clone();
+    patch(p);
+    p.customProgramCacheKey = () => key;
+    cache.set(mat, p);
+  }
+  return p;
+}
+
+const peels = new WeakMap();
+export function peelOf(mat) {
+  const p = copyOf(peels, mat, 'velocurve-peel', (p) => {
     p.userData.rank = { value: 0 };
     p.onBeforeCompile = (shader) => {
       Object.assign(shader.uniforms, peelUniforms, { uPeelRank: p.userData.rank });
@@ -63,9 +74,7 @@ void main() {
     2.0 * uPeelRank + (gl_FrontFacing ? 1.0 : 0.0));
 }`;
     };
-    p.customProgramCacheKey = () => 'velocurve-peel';
-    peels.set(mat, p);
-  }
+  });
   follow(p, mat);
   p.transparent = false;
   p.blending = THREE.NoBlending;
@@ -76,9 +85,7 @@ void main() {
 
 const layered = new WeakMap();
 export function layeredOf(mat) {
-  let p = layered.get(mat);
-  if (!p) {
-    p = mat.clone();
+  const p = copyOf(layered, mat, 'velocurve-layered', (p) => {
     p.onBeforeCompile = (shader) => {
       Object.assign(shader.uniforms, layerUniforms);
       shader.fragmentShader = shader.fragmentShader.replace('void main() {', `${LAYERED}\nvoid main() {`);
@@ -88,9 +95,7 @@ export function layeredOf(mat) {
         shader.fragmentShader.slice(0, end) +
         '  gl_FragColor.rgb = underLayers(gl_FragColor.rgb, gl_FragCoord.z);\n}';
     };
-    p.customProgramCacheKey = () => 'velocurve-layered';
-    layered.set(mat, p);
-  }
+  });
   return follow(p, mat);
 }
 
