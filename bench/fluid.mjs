@@ -5,12 +5,18 @@
 // alone on an existing build:
 //
 //   node bench/fluid.mjs [--dist web/dist] [--runs 3] [--width 1400 --height 850]
-//                        [--presets arm-24fps,viviani] [--out FILE]
+//                        [--presets arm-24fps,viviani] [--gl fallback,forced] [--out FILE]
+//
+// --gl: the browser configurations measured, each in a browser of its own (harness.mjs
+// GL_CONFIGS): `fallback`, what Chromium does by itself without a GPU (SwiftShader WebGL, the
+// page composited in software) — the one the budgets judge; `forced`, SwiftShader standing in
+// for a GPU in the browser's compositing too (a test rig's set-up; every frame of the window is
+// then drawn by SwiftShader), measured beside it.
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { launch, startServer } from '../tests/e2e/harness.mjs';
+import { launch, startServer, GL_CONFIGS } from '../tests/e2e/harness.mjs';
 import { rafProbe } from './probe.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
@@ -38,6 +44,16 @@ function fluidProbe() {
   window.__vcProbe ??= {};
   // bench/probe.mjs rafProbe, installed before this.
   window.__vcRafHooks.push((t, s, e) => {
+    // The first frame is on screen once the browser starts the next one: the animation frame
+    // after it starts when that frame's commit is done (in software compositing, once the canvas
+    // was read back, i.e. SwiftShader drew it).
+    if (P.presented === undefined) {
+      const first = performance.getEntriesByName('velocurve:first-frame')[0];
+      if (first && s > first.startTime) {
+        P.presented = s;
+        performance.mark('velocurve:first-frame-presented', { startTime: s });
+      }
+    }
     if (!P.recording) return;
     const frame = Number(document.querySelector('[data-tl="slider"]')?.value ?? -1);
     P.frames.push([t, e - s, frame, Number(document.body.dataset.revision)]);
@@ -298,9 +314,9 @@ export async function floor(browser, viewport, size, seconds = 2) {
 export async function pageFluid(
   browser,
   url,
-  { runs = 3, viewport = VIEWPORT, presets = PRESETS_PLAYED } = {},
+  { runs = 3, viewport = VIEWPORT, presets = PRESETS_PLAYED, gl = 'forced' } = {},
 ) {
-  const out = { viewport, runs, first: [], playback: {}, drag: [], floor: [] };
+  const out = { gl, viewport, runs, first: [], playback: {}, drag: [], floor: [] };
   for (const p of presets) out.playback[p] = [];
   for (let i = 0; i < runs; i++) {
     out.first.push(await firstFrame(browser, url, viewport));
@@ -322,9 +338,22 @@ export async function pageFluid(
   return out;
 }
 
+/** pageFluid() in a browser of its own, launched in configuration `gl` (GL_CONFIGS). */
+export async function fluidIn(gl, url, options) {
+  const browser = await launch({ gl });
+  try {
+    const out = await pageFluid(browser, url, { ...options, gl });
+    out.summary.runs = out.runs;
+    return out;
+  } finally {
+    await browser.close();
+  }
+}
+
 function summarise(out, presets) {
   const med = (list, key) => median(list.map((x) => x[key]));
   return {
+    gl: out.gl,
     viewport: out.viewport,
     canvas: out.playback[presets[0]][0].canvas,
     pixel_ratio: out.playback[presets[0]][0].render.pixelRatio ?? out.playback[presets[0]][0].dpr,
@@ -332,6 +361,7 @@ function summarise(out, presets) {
     gpu: !/swiftshader|llvmpipe|software/i.test(out.floor[0].renderer),
     floor_raf_per_s: med(out.floor, 'raf_per_s'),
     first_frame_ms: med(out.first, 'first_frame_ms'),
+    presented_ms: med(out.first, 'presented_ms'),
     ready_ms: med(out.first, 'ready_ms'),
     views_ms: med(out.first, 'views_ms'),
     warm_ms: med(out.first, 'warm_ms'),
@@ -388,13 +418,18 @@ export const FLUID_BUDGETS = {
 /** Budget rows {name, measured, budget, met, note} of a pageFluid() summary. */
 export function fluidBudgets(sum, B = FLUID_BUDGETS) {
   const rows = [];
-  const add = (name, measured, budget, met, note = '') => rows.push({ name, measured, budget, met, note });
+  const tag = sum.gl && sum.gl !== 'fallback' ? ` [${sum.gl}]` : '';
+  const add = (name, measured, budget, met, note = '') =>
+    rows.push({ name: name + tag, measured, budget, met, note });
+  // On screen: the next animation frame after the one that drew it (fluidProbe); the drawing
+  // frame's end where that was not seen.
+  const shown = Number.isFinite(sum.presented_ms) ? sum.presented_ms : sum.first_frame_ms;
   add(
-    `first frame ≤ ${B.first_frame_ms} ms (${sum.viewport.width}×${sum.viewport.height})`,
-    sum.first_frame_ms,
+    `first frame on screen ≤ ${B.first_frame_ms} ms (${sum.viewport.width}×${sum.viewport.height})`,
+    shown,
     B.first_frame_ms,
-    sum.first_frame_ms <= B.first_frame_ms,
-    `data ready at ${Math.round(sum.ready_ms)} ms`,
+    shown <= B.first_frame_ms,
+    `drawn by ${Math.round(sum.first_frame_ms)} ms, data ready at ${Math.round(sum.ready_ms)} ms`,
   );
   for (const [p, r] of Object.entries(sum.playback)) {
     const fps = Math.min(r.raf_per_s, r.distinct_frames_per_s);
@@ -423,15 +458,21 @@ export function fluidBudgets(sum, B = FLUID_BUDGETS) {
   return rows;
 }
 
+const GL_DESCRIPTIONS = {
+  fallback: "Chromium's own choice without a GPU: SwiftShader WebGL, software compositing",
+  forced: '--use-angle=swiftshader: SwiftShader also composites the window (a test rig, not a user)',
+};
+
 /** Printed lines of a summary: the set-up, then the numbers. */
 export function fluidLines(sum) {
   const f = (x, d = 1) => (Number.isFinite(x) ? x.toFixed(d) : String(x));
   const lines = [
+    `fluid: browser configuration '${sum.gl}': ${GL_DESCRIPTIONS[sum.gl] ?? GL_CONFIGS[sum.gl]?.join(' ')}`,
     `fluid: viewport ${sum.viewport.width}×${sum.viewport.height} CSS px, device pixel ratio ${sum.pixel_ratio}, canvas ${sum.canvas.join('×')} px, medians of ${sum.runs ?? '?'} runs`,
     `fluid: WebGL renderer "${sum.renderer}"` +
       (sum.gpu ? '' : ' — no GPU here: software WebGL; a real GPU was not measured'),
     `fluid: floor (a canvas of that size only cleared every frame): ${f(sum.floor_raf_per_s)} rAF/s on this machine now`,
-    `fluid: first frame ${f(sum.first_frame_ms, 0)} ms (data ready ${f(sum.ready_ms, 0)} ms; views made at ${f(sum.views_ms, 0)}, warmed at ${f(sum.warm_ms, 0)}, first answer drawn from ${f(sum.answer_ms, 0)} ms)`,
+    `fluid: first frame drawn by ${f(sum.first_frame_ms, 0)} ms, on screen at ${f(sum.presented_ms, 0)} ms (data ready ${f(sum.ready_ms, 0)} ms; views made at ${f(sum.views_ms, 0)}, warmed at ${f(sum.warm_ms, 0)}, first answer drawn from ${f(sum.answer_ms, 0)} ms)`,
   ];
   for (const [p, r] of Object.entries(sum.playback))
     lines.push(
@@ -441,6 +482,26 @@ export function fluidLines(sum) {
     `fluid: slider drag: ${f(sum.drag.redraws_per_s)} redraws/s (median gap ${f(sum.drag.gap_ms_median, 0)} ms, fast-frame scale ${f(sum.drag.fast_scale, 2)}), final state drawn: ${sum.drag.final_drawn}`,
   );
   return lines;
+}
+
+const budgetLine = (b) =>
+  `  ${b.met ? 'met   ' : 'MISSED'} ${b.name.padEnd(58)} ${Number.isFinite(b.measured) ? b.measured.toFixed(1).padStart(8) : b.measured}  ${b.note}`;
+
+/** One configuration's numbers (this build's, and another's measured in turn with it). */
+async function measureConfig(gl, server, other, { runs, viewport, presets }) {
+  const browser = await launch({ gl });
+  try {
+    if (!other) return { out: await pageFluid(browser, server.url, { runs, viewport, presets, gl }) };
+    const a = [];
+    const b = [];
+    for (let i = 0; i < runs; i++) {
+      b.push(await pageFluid(browser, other.url, { runs: 1, viewport, presets, gl }));
+      a.push(await pageFluid(browser, server.url, { runs: 1, viewport, presets, gl }));
+    }
+    return { out: mergeRuns(a), outOther: mergeRuns(b) };
+  } finally {
+    await browser.close();
+  }
 }
 
 async function main() {
@@ -453,54 +514,47 @@ async function main() {
     height: Number(opt('--height', VIEWPORT.height)),
   };
   const presets = opt('--presets', PRESETS_PLAYED.join(',')).split(',');
+  const configs = opt('--gl', 'fallback,forced').split(',');
   const server = await startServer({ dir });
-  const browser = await launch();
   const loadStart = os.loadavg();
   // --compare DIR: another build measured in alternation with this one (before/after pairs).
   const other = opt('--compare') ? await startServer({ dir: path.resolve(opt('--compare')) }) : null;
-  let out;
-  let outOther = null;
+  const results = {};
+  const lines = [];
   try {
-    if (!other) out = await pageFluid(browser, server.url, { runs, viewport, presets });
-    else {
-      const a = [];
-      const b = [];
-      for (let i = 0; i < runs; i++) {
-        b.push(await pageFluid(browser, other.url, { runs: 1, viewport, presets }));
-        a.push(await pageFluid(browser, server.url, { runs: 1, viewport, presets }));
+    for (const gl of configs) {
+      const { out, outOther } = await measureConfig(gl, server, other, { runs, viewport, presets });
+      out.summary.runs = runs;
+      if (outOther) {
+        outOther.summary.runs = runs;
+        lines.push(
+          `--- ${opt('--compare')} (measured in turn with the next)`,
+          ...fluidLines(outOther.summary),
+        );
+        lines.push(...fluidBudgets(outOther.summary).map(budgetLine));
+        lines.push(`--- ${dir}`);
+        out.compare = { dir: opt('--compare'), ...outOther };
       }
-      out = mergeRuns(a);
-      outOther = mergeRuns(b);
+      lines.push(...fluidLines(out.summary), ...fluidBudgets(out.summary).map(budgetLine));
+      results[gl] = out;
     }
   } finally {
-    await browser.close();
     await server.close();
     await other?.close();
   }
-  out.summary.runs = runs;
-  out.loadavg = { start: loadStart, end: os.loadavg() };
-  const lines = [];
-  if (outOther) {
-    outOther.summary.runs = runs;
-    lines.push(`--- ${opt('--compare')} (measured in turn with the next)`, ...fluidLines(outOther.summary));
-    for (const b of fluidBudgets(outOther.summary))
-      lines.push(
-        `  ${b.met ? 'met   ' : 'MISSED'} ${b.name.padEnd(58)} ${Number.isFinite(b.measured) ? b.measured.toFixed(1).padStart(8) : b.measured}  ${b.note}`,
-      );
-    lines.push(`--- ${dir}`);
-    out.compare = { dir: opt('--compare'), ...outOther };
-  }
-  lines.push(...fluidLines(out.summary));
   lines.push(
-    `fluid: load average ${loadStart.map((x) => x.toFixed(2)).join(' ')} → ${out.loadavg.end.map((x) => x.toFixed(2)).join(' ')} (${os.cpus().length} cores)`,
+    `fluid: load average ${loadStart.map((x) => x.toFixed(2)).join(' ')} → ${os
+      .loadavg()
+      .map((x) => x.toFixed(2))
+      .join(' ')} (${os.cpus().length} cores)`,
   );
-  for (const b of fluidBudgets(out.summary))
-    lines.push(
-      `  ${b.met ? 'met   ' : 'MISSED'} ${b.name.padEnd(58)} ${Number.isFinite(b.measured) ? b.measured.toFixed(1).padStart(8) : b.measured}  ${b.note}`,
-    );
   console.log(lines.join('\n'));
   const file = opt('--out');
-  if (file) fs.writeFileSync(file, JSON.stringify(out, null, 2) + '\n');
+  if (file)
+    fs.writeFileSync(
+      file,
+      JSON.stringify({ loadavg: { start: loadStart, end: os.loadavg() }, ...results }, null, 2) + '\n',
+    );
 }
 
 if (process.argv[1] === fileURLToPath(import.meta.url)) main();

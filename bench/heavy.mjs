@@ -1,7 +1,9 @@
 // The heaviest scene the file format accepts (fps 1000 × 100 s: 100,001 frames per sequence),
 // imported into the built page in headless Chromium (SwiftShader) at 1400×850: long tasks while
 // it computes and plays, how fast Play answers, whether playback keeps real time, memory.
-//   node bench/heavy.mjs [--dist DIR] [--method exact|taylor]
+//   node bench/heavy.mjs [--dist DIR] [--method exact|taylor] [--gl fallback|forced]
+// --gl: the browser configuration (harness.mjs GL_CONFIGS; bench/fluid.mjs): Chromium's own
+// without a GPU by default.
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -41,9 +43,10 @@ export async function measureHeavy({
   fps = 1000,
   duration = 100,
   profile = false,
+  gl = 'fallback',
 } = {}) {
   const server = await startServer({ dir: dist });
-  const browser = await launch();
+  const browser = await launch({ gl });
   // playwright-core does not expose the browser's pid: find the Chromium launched last.
   const browserPid = Number(
     execFileSync('pgrep', ['-n', '-f', 'chromium.*--remote-debugging-pipe']).toString().trim(),
@@ -126,6 +129,7 @@ export async function measureHeavy({
   const result = {
     scene: `sphere-plane, fps ${fps} × ${duration} s, method ${method}`,
     viewport: '1400×850',
+    gl,
     count,
     computeMs,
     ...r,
@@ -159,6 +163,7 @@ if (import.meta.url === `file://${process.argv[1]}`) {
     dist: path.resolve(option('--dist', DIST)),
     method: option('--method', 'exact'),
     profile: argv.includes('--profile'),
+    gl: option('--gl', 'fallback'),
   });
   console.log(JSON.stringify(r, null, 1));
 }

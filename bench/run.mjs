@@ -20,7 +20,8 @@
 // 3. JS: the plain-JavaScript baseline (bench/baseline/) on the same scene, in the same session;
 // 4. the page: built with Vite into a temporary folder, served on 127.0.0.1: wasm and transfer
 //    sizes, time to the first rendered frame, main-thread time per frame during playback;
-// 5. the page's fluidity (bench/fluid.mjs, issue 15) at 1400×850, device pixel ratio 1: first
+// 5. the page's fluidity (bench/fluid.mjs, issue 15) at 1400×850, device pixel ratio 1, in
+//    Chromium's own no-GPU configuration (judged) and with SwiftShader forced (beside it): first
 //    frame, playback of the arm preset and of Viviani (rAF rate, distinct frames shown, main
 //    thread per frame), a slider drag on the default scene (redraws per second, final state),
 //    the WebGL renderer (SwiftShader here: no GPU) and the rAF rate of an empty canvas (floor).
@@ -33,7 +34,7 @@ import path from 'node:path';
 import zlib from 'node:zlib';
 import { fileURLToPath } from 'node:url';
 import { launch, startServer } from '../tests/e2e/harness.mjs';
-import { pageFluid, fluidBudgets, fluidLines, FLUID_BUDGETS } from './fluid.mjs';
+import { fluidIn, fluidBudgets, fluidLines, FLUID_BUDGETS } from './fluid.mjs';
 import { rafProbe } from './probe.mjs';
 import { measureHeavy } from './heavy.mjs';
 
@@ -333,8 +334,10 @@ async function pageNumbers(browser) {
     }
     let fluid = null;
     try {
-      fluid = await pageFluid(browser, server.url, { runs: SMOKE ? 1 : 3 });
-      fluid.summary.runs = fluid.runs;
+      // In Chromium's own no-GPU configuration (judged), then with SwiftShader forced into the
+      // browser's compositing too (fluid.mjs --gl), each in a browser of its own.
+      fluid = await fluidIn('fallback', server.url, { runs: SMOKE ? 1 : 3 });
+      if (!SMOKE) fluid.forced = await fluidIn('forced', server.url, { runs: 3 });
     } catch (e) {
       fluid = { error: e.message.split('\n')[0] };
       log(`page: fluid: ${fluid.error}`);
@@ -620,6 +623,7 @@ function pageBudgets(page, out, add) {
     );
   }
   if (page?.fluid?.summary) out.push(...fluidBudgets(page.fluid.summary));
+  if (page?.fluid?.forced?.summary) out.push(...fluidBudgets(page.fluid.forced.summary));
   return out;
 }
 
@@ -731,6 +735,7 @@ function pageLines(page, lines) {
   }
   if (page?.fluid?.summary) lines.push(...fluidLines(page.fluid.summary));
   else if (page?.fluid?.error) lines.push(`fluid: not measured (${page.fluid.error})`);
+  if (page?.fluid?.forced?.summary) lines.push(...fluidLines(page.fluid.forced.summary));
 }
 
 function environment() {

@@ -70,10 +70,28 @@ export const CHROME =
   process.env.CHROME_PATH ||
   ['/usr/bin/chromium', '/usr/bin/chromium-browser', '/usr/bin/google-chrome'].find((p) => fs.existsSync(p));
 
-/** Headless Chromium with software WebGL (SwiftShader); VELOCURVE_CHROME_FLAGS adds flags (space
- * separated), e.g. `--disable-gpu-compositing` to measure another configuration. */
-export async function launch() {
+/** The two ways headless Chromium renders here, with no GPU (chrome://gpu, Chromium 156):
+ * - `fallback`: what Chromium chooses by itself on a machine without a usable GPU (a virtual
+ *   machine, a remote desktop, a blocklisted GPU): WebGL "Software only" through SwiftShader, the
+ *   page composited in software ("Compositing: Software only").
+ * - `forced`: `--use-angle=swiftshader` makes SwiftShader stand in for a GPU everywhere: WebGL,
+ *   and the browser's compositing and rasterisation too ("Hardware accelerated"), each frame of
+ *   the whole window then drawn by SwiftShader — a configuration of test rigs, not of a user's
+ *   browser, and a harder one (bench/fluid.mjs measures both).
+ * `--enable-unsafe-swiftshader` keeps SwiftShader's WebGL allowed in both (Chromium is
+ * deprecating it as an automatic fallback). */
+export const GL_CONFIGS = {
+  fallback: ['--enable-unsafe-swiftshader'],
+  forced: ['--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+};
+
+/** Headless Chromium with software WebGL (SwiftShader) in configuration `gl` (GL_CONFIGS; the
+ * tests use `forced`, VELOCURVE_GL chooses another); VELOCURVE_CHROME_FLAGS adds flags (space
+ * separated). */
+export async function launch({ gl = process.env.VELOCURVE_GL || 'forced' } = {}) {
   if (!CHROME) throw new Error('no Chromium found: install chromium or set CHROME_PATH');
+  if (!GL_CONFIGS[gl])
+    throw new Error(`VELOCURVE_GL: '${gl}' is not one of ${Object.keys(GL_CONFIGS).join(', ')}`);
   return chromium.launch({
     executablePath: CHROME,
     headless: true,
@@ -84,8 +102,7 @@ export async function launch() {
       '--disable-component-update',
       '--disable-sync',
       '--no-first-run',
-      '--use-angle=swiftshader',
-      '--enable-unsafe-swiftshader',
+      ...GL_CONFIGS[gl],
       ...(process.env.VELOCURVE_CHROME_FLAGS ?? '').split(' ').filter(Boolean),
     ],
   });
