@@ -95,13 +95,23 @@ export async function measureHeavy({
   const count = await page.evaluate(() => window.__velocurve.summary.count);
   await recordShownFrames(page);
   // Play: from the click to its handling and the next paint (Event Timing).
+  // What the canvas drew (views.js stats: frames by each path; the readout above counts the
+  // frame numbers shown, the canvas may skip some while the GPU is busy).
+  const drawn = () =>
+    page.evaluate(() => {
+      const s = window.__velocurveRender.stats;
+      return { n: s.full + s.fast + s.composite, t: performance.now(), waits: s.gpuWaits ?? 0 };
+    });
   const playMark = await page.evaluate(() => performance.now());
+  const d0 = await drawn();
   await page.click('[data-tl=play]');
   const rssMax = {};
   for (let i = 0; i < 10; i++) {
     await page.waitForTimeout(500);
     for (const [k, v] of Object.entries(chromiumRss(browserPid))) rssMax[k] = Math.max(rssMax[k] ?? 0, v);
   }
+  const d1 = await drawn();
+  const canvasFramesPerSecond = ((d1.n - d0.n) * 1000) / (d1.t - d0.t);
   const r = await page.evaluate(
     ([m, pm, fps]) => {
       const shown = window.__shown;
@@ -133,6 +143,7 @@ export async function measureHeavy({
     count,
     computeMs,
     ...r,
+    canvasFramesPerSecond,
     wasmMiB: Math.round(wasm / 2 ** 20),
     rssMaxMiB: Object.fromEntries(Object.entries(rssMax).map(([k, v]) => [k, Math.round(v / 2 ** 20)])),
     load: os.loadavg()[0].toFixed(1),

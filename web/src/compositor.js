@@ -191,17 +191,22 @@ export function createCompositor(renderer, scene, camera) {
     drawQuad(copyMat);
   }
 
-  /** The whole of view i at full quality. */
-  function full(i, m, r) {
+  /** The whole of view i at full quality; `later`: into its target only (present() shows it). */
+  function full(i, m, r, later = false) {
     const v = views[i];
     delete v.prevBox;
     const rt = rtOf(v, 'full', { samples: 4 });
     renderInto(rt, m.full);
-    toCanvas(rt, r);
+    if (!later) toCanvas(rt, r);
   }
 
-  /** The whole of view i, not multisampled, at `scale` of the resolution. */
-  function fast(i, m, r, scale) {
+  /** Show view i's last frame drawn `later` by full() or fast() (`mode`) in its rect `r`. */
+  function present(i, mode, r) {
+    if (views[i][mode]) toCanvas(views[i][mode], r);
+  }
+
+  /** The whole of view i, not multisampled, at `scale` of the resolution; `later` as full(). */
+  function fast(i, m, r, scale, later = false) {
     const v = views[i];
     delete v.prevBox;
     const w = Math.max(1, Math.round(v.w * scale));
@@ -222,7 +227,7 @@ export function createCompositor(renderer, scene, camera) {
       for (const o of glass) o.material.forceSinglePass = false;
       for (const o of swapped) [o.geometry, o.userData.fastGeometry] = [o.userData.fastGeometry, o.geometry];
     }
-    toCanvas(rt, r);
+    if (!later) toCanvas(rt, r);
   }
 
   /** The visible objects under `mask` that have a fast geometry. */
@@ -551,6 +556,7 @@ export function createCompositor(renderer, scene, camera) {
     resize,
     full,
     fast,
+    present,
     composite,
     buildStep,
     ready,

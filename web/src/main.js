@@ -571,12 +571,15 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
       // Half-way through drawing a bundle nothing is drawn: a frame of the half-drawn scene
       // cost the GPU what the finished one does (300–500 ms in software WebGL), and the
       // finished one then waited behind it.
+      let drew = false;
       if (!drawing) {
         timeline.tick(now);
-        views.update();
+        drew = views.update();
       }
       if (measured) performance.measure('velocurve:frame', { start: t0, end: performance.now() });
-      if (first) {
+      // The first frame that put the scene on the canvas (views.js draws a full frame into its
+      // targets, then shows it once the GPU is done).
+      if (first && drew) {
         first = false;
         performance.mark('velocurve:first-frame');
       }

@@ -33,6 +33,9 @@ const CACHE_IDLE_MS = 1000;
  * next full-quality frame (at rest). */
 const LAG_WINDOW = 8;
 const LAGS_TO_ADAPT = 3;
+/** A frame whose WebGL work is still running after this long is no longer waited for (the
+ * fence of a lost context never signals). */
+const GPU_WAIT_MAX_MS = 3000;
 /** Fast frames: the resolution scale follows the time between them, within these bounds. */
 const SCALE_MIN = 0.35;
 const FAST_TARGET_MS = 50;
@@ -94,11 +97,40 @@ export function createViews(
     fast: 0,
     composite: 0,
     cacheSteps: 0,
-    cacheReady: false,
+    get cacheReady() {
+      return comp.ready(version);
+    },
     scale,
     pixelRatio: 1,
     multisample,
+    gpuWaits: 0, // animation frames that drew nothing: the GPU was busy with the last frame
   };
+  // GPU back-pressure. Chromium without a GPU composites the page in software: at the commit of
+  // every frame that drew into the canvas it reads the canvas back, and the main thread waits
+  // there for all the WebGL work queued before (a full frame of the 100,001-frame scene: 300–500 ms
+  // of SwiftShader, a long task). So a frame is drawn only once the GPU finished the one before
+  // (a fence), and the full and fast frames are drawn into their targets in one animation frame
+  // and shown (copied to the canvas) in a later one, once done: the main thread never waits for
+  // SwiftShader, and a frame that would be late is not drawn (playback shows the next one).
+  const gl = renderer.getContext();
+  let fence = null;
+  let fenceAt = 0;
+  let pending = null; // { mode, version }: a frame drawn into the targets, not shown yet
+  function gpuBusy() {
+    if (!fence) return false;
+    const done = gl.getSyncParameter(fence, gl.SYNC_STATUS) === gl.SIGNALED;
+    if (!done && performance.now() - fenceAt < GPU_WAIT_MAX_MS && !gl.isContextLost()) return true;
+    gl.deleteSync(fence);
+    fence = null;
+    return false;
+  }
+  function fenced() {
+    if (fence) gl.deleteSync(fence);
+    fence = gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0);
+    fenceAt = performance.now();
+    gl.flush();
+  }
+
   function changed() {
     version++;
     prevChange = lastChange;
@@ -313,7 +345,10 @@ export function createViews(
   }
 
   /** One animation-loop step: draw both views if needed, by the cheapest path that shows the
-   * current state; else restore full quality at rest; else build the static cache. */
+   * current state; else restore full quality at rest; else build the static cache. Nothing while
+   * the GPU is busy with the last frame (see gpuBusy); a full or fast frame drawn into the
+   * targets is shown in the first step after the GPU finished it. Returns whether the canvas
+   * changed. */
   let moving = false;
   function update() {
     const moved = controls.update();
@@ -332,12 +367,26 @@ export function createViews(
       controls.enableDamping = true;
       onRest();
     }
+    if (gpuBusy()) {
+      stats.gpuWaits++;
+      return false;
+    }
+    if (pending) {
+      // Shown even if something changed since it was drawn (the camera moving every frame would
+      // otherwise never show one): the next step draws the change.
+      show(pending.mode, true, pending.version);
+      pending = null;
+      fenced();
+      return true;
+    }
     const t = performance.now();
     const settled = t - lastChange >= REST_MS;
+    let drew = true;
     if (shown.version !== version) {
       // A burst: the camera moves, or this change came soon after the previous one.
       const burst = moving || lastChange - prevChange < BURST_MS;
-      draw(burst ? 'fast' : 'full');
+      // The page's first frame at once: shown a frame later it came 100 ms later (bench/fluid.mjs).
+      draw(burst ? 'fast' : 'full', shown.mode === 'none');
     } else if (frameDirty) {
       if (comp.ready(version)) draw('composite');
       else {
@@ -348,20 +397,21 @@ export function createViews(
       draw('full');
     } else if (shown.mode === 'full' && t - lastChange >= CACHE_IDLE_MS && !comp.ready(version)) {
       step();
-    }
+      drew = false;
+    } else drew = false;
     frameDirty = false;
-    stats.cacheReady = comp.ready(version);
+    return drew && !pending;
   }
 
   function step() {
     comp.buildStep(version, MASKS);
     stats.cacheSteps++;
+    fenced();
   }
 
-  function draw(mode) {
-    // The size layout() saw (kept by a ResizeObserver): reading clientHeight here would force a
-    // layout of the page in every animation frame (the readout and cursors changed), 2 ms each.
-    const h = size ? size.h : canvas.clientHeight;
+  /** Draw both views by `mode`: the full and fast frames into their targets, shown once the GPU
+   * is done with them (update), unless `now` (tools, snapshots: on the canvas at once). */
+  function draw(mode, now = false) {
     if (mode === 'fast') {
       // Adapt the resolution to the time between fast frames (what the renderer keeps up with).
       const t = performance.now();
@@ -373,16 +423,31 @@ export function createViews(
       }
       stats.scale = scale;
     }
-    LAYERS.forEach((layer, i) => {
-      const r = rects[i];
-      // WebGL's viewport origin is bottom-left.
-      const g = { x: r.x, y: h - r.y - r.h, w: r.w, h: r.h };
-      if (mode === 'full') comp.full(i, MASKS[i], g);
-      else if (mode === 'fast') comp.fast(i, MASKS[i], g, scale);
+    const later = !now && mode !== 'composite';
+    viewRects().forEach((g, i) => {
+      if (mode === 'full') comp.full(i, MASKS[i], g, later);
+      else if (mode === 'fast') comp.fast(i, MASKS[i], g, scale, later);
       else comp.composite(i, MASKS[i], g, multisample);
     });
     stats[mode]++;
-    shown = { version, mode };
+    pending = later ? { mode, version } : null;
+    if (!later) show(mode);
+    fenced();
+  }
+
+  /** The views' rects in canvas pixels, WebGL's origin (bottom-left). The size layout() saw (kept
+   * by a ResizeObserver): reading clientHeight here would force a layout of the page in every
+   * animation frame (the readout and cursors changed), 2 ms each. */
+  function viewRects() {
+    const h = size ? size.h : canvas.clientHeight;
+    return rects.map((r) => ({ x: r.x, y: h - r.y - r.h, w: r.w, h: r.h }));
+  }
+
+  /** The canvas shows both views drawn by `mode` at static state `v`; `copy`: a full or fast
+   * frame drawn into the targets earlier, copied to the canvas now. */
+  function show(mode, copy = false, v = version) {
+    if (copy) viewRects().forEach((g, i) => comp.present(i, mode, g));
+    shown = { version: v, mode };
     if (mode === 'full') {
       // At rest: playback starts multisampled again.
       multisample = true;
@@ -405,7 +470,7 @@ export function createViews(
 
   /** Both views at full quality, now. */
   function render() {
-    draw('full');
+    draw('full', true);
   }
 
   /** Both views side by side, each `scale` × the on-screen size of the first view, on clear
@@ -477,7 +542,7 @@ export function createViews(
       const keep = multisample;
       if (mode === 'composite-single') multisample = false;
       try {
-        draw(mode === 'composite-single' ? 'composite' : mode);
+        draw(mode === 'composite-single' ? 'composite' : mode, true);
       } finally {
         multisample = keep;
       }
