@@ -56,7 +56,10 @@ function fluidProbe() {
     }
     if (!P.recording) return;
     const frame = Number(document.querySelector('[data-tl="slider"]')?.value ?? -1);
-    P.frames.push([t, e - s, frame, Number(document.body.dataset.revision)]);
+    // The bundle revision the canvas shows (views.js stats.shownTag; a result drawn into the
+    // scene is on the canvas once the GPU has drawn it), else the one the page drew last.
+    const shownTag = window.__velocurveRender?.stats.shownTag;
+    P.frames.push([t, e - s, frame, shownTag ?? Number(document.body.dataset.revision)]);
   });
 }
 

@@ -1,7 +1,13 @@
 // The main thread's side of the worker (web/src/worker.js). compute() posts {id, sceneJson};
 // at most one compute is in flight and at most one waits behind it (the newest: a drag that
-// outruns the core skips intermediate scenes). A response older than the newest request is
-// stale: it resolves {stale: true} and is not drawn. cancel() stops a compute (a new worker).
+// outruns the core skips intermediate scenes). An answer that finds a newer scene waiting is
+// still newer than what the page shows: a bundle resolves {bundle, superseded: true} and is
+// drawn, and the waiting scene is posted once the page says it showed it (drawn(), at most
+// HOLD_MS later): a drag whose inputs came faster than the core answered showed nothing until
+// it stopped (bench/fluid.mjs: 5 results in 3 s at 50 inputs/s), and a worker computing while
+// the page draws took the CPU software WebGL needs (results come as fast as they are drawn).
+// An error then resolves {stale: true}, as any answer older than the newest request.
+// cancel() stops a compute (a new worker).
 //
 // The worker may die: a wasm trap (the worker answers {fatal} and closes itself: a trapped
 // instance is not trusted again), an uncaught error ('error'), a message that cannot be read
@@ -26,6 +32,8 @@ const MAX_ATTEMPTS = 2;
 /** Restarts in a row without one answer before the page stops restarting (until the next
  * request): a worker that cannot even start must not loop. */
 const MAX_RESTARTS_IN_A_ROW = 4;
+/** The longest a newer scene waits for the page to draw a superseded answer (see drawn()). */
+const HOLD_MS = 1000;
 
 let instances = 0;
 
@@ -40,6 +48,7 @@ export function createClient({ onBusy = () => {}, onRestart = () => {}, watchdog
   let newest = 0; // id of the newest compute request
   let inFlight = null; // {id, req, attempts}
   let queued = null; // {sceneJson, have, resolve}, not yet posted
+  let holding = 0; // a timer while a superseded answer is being drawn (queued waits, see drawn)
   const calls = new Map(); // id → {msg, resolve, reject, attempts} for bvh/csv/gltf/fit/layout/memory
   let watchdog = 0;
   let trapAlways = false; // test hook: every new worker traps on every solve
@@ -120,12 +129,16 @@ export function createClient({ onBusy = () => {}, onRestart = () => {}, watchdog
     if (!inFlight || inFlight.id !== data.id) return;
     const done = inFlight;
     inFlight = null;
-    if (queued) {
-      // A newer scene is waiting: this answer is already out of date.
-      done.req.resolve({ stale: true });
+    if (queued && data.error === undefined) {
+      // The newer scene waits until this one is drawn (drawn()): posted now, its `have` would
+      // not name the meshes and curves the page is about to draw.
+      holding = setTimeout(drawn, HOLD_MS);
+      done.req.resolve({ bundle: data.bundle, superseded: true });
+    } else if (queued) {
       const q = queued;
       queued = null;
       post(q);
+      done.req.resolve({ stale: true });
     } else if (data.id !== newest) {
       done.req.resolve({ stale: true });
     } else if (data.error !== undefined) {
@@ -141,6 +154,8 @@ export function createClient({ onBusy = () => {}, onRestart = () => {}, watchdog
    * not a failure: it is neither counted nor reported. */
   function restart(reason, { hung = false, cancelled = false } = {}) {
     clearTimeout(watchdog);
+    clearTimeout(holding);
+    holding = 0;
     const old = worker;
     worker = null;
     generation++; // the old worker's messages, errors and lock are ignored from now on
@@ -238,7 +253,7 @@ export function createClient({ onBusy = () => {}, onRestart = () => {}, watchdog
     ensureWorker();
     return new Promise((resolve) => {
       const req = { sceneJson, have, resolve };
-      if (inFlight) {
+      if (inFlight || holding) {
         queued?.resolve({ stale: true });
         queued = req;
       } else {
@@ -246,6 +261,19 @@ export function createClient({ onBusy = () => {}, onRestart = () => {}, watchdog
       }
       busy();
     });
+  }
+
+  /** The page showed the superseded answer: the scene waiting is posted. */
+  function drawn() {
+    if (!holding) return;
+    clearTimeout(holding);
+    holding = 0;
+    if (queued && !inFlight && worker) {
+      const q = queued;
+      queued = null;
+      post(q);
+    }
+    busy();
   }
 
   function call(msg) {
@@ -297,6 +325,7 @@ export function createClient({ onBusy = () => {}, onRestart = () => {}, watchdog
 
   return {
     compute,
+    drawn,
     prefetch,
     cancel,
     exportText,

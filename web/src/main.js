@@ -281,6 +281,7 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
   /** The stages of drawing bundle `b` (see draw). */
   function drawStages(b, reframe, first) {
     const s = b.scene;
+    const revision = session.revision; // this bundle's (session.js counts before drawing)
     let start;
     return [
       () => drawGeometry(b),
@@ -328,6 +329,7 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
         // The stages after the first changed the static scene too (markers, arms, points): a
         // static layer cached in between (views.js, after a second without change) is stale.
         views.invalidate();
+        views.tag = revision; // the canvas says when it shows this bundle (stats.shownTag)
         // A scene loaded (a preset, a file) is drawn at full quality at once; an edit may be one
         // of a burst (a slider drag): views.js decides. Not the page's first scene: its first
         // frame stays the fast one, whose programs the start-up warmed (startup.test.mjs).
@@ -565,6 +567,7 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
       views,
     };
     let first = true;
+    let shownTag = views.stats.shownTag;
     const measured = Boolean(window.__vcProbe);
     views.renderer.setAnimationLoop((now) => {
       const t0 = performance.now();
@@ -575,6 +578,12 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
       if (!drawing) {
         timeline.tick(now);
         drew = views.update();
+      }
+      // The canvas shows a newer bundle: a scene waiting behind it goes to the worker now
+      // (client.js), so that results come no faster than they are shown.
+      if (views.stats.shownTag !== shownTag) {
+        shownTag = views.stats.shownTag;
+        client.drawn();
       }
       if (measured) performance.measure('velocurve:frame', { start: t0, end: performance.now() });
       // The first frame that put the scene on the canvas (views.js draws a full frame into its

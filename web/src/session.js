@@ -62,9 +62,9 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
     return submit({ revert: true });
   }
 
-  /** Send the draft; draw the answer unless a newer edit superseded it. With `revert`, a bad
-   * field is shown at its input and the rest computed with its last valid value.
-   * Resolves the client's answer ({bundle} | {error, field} | {stale}). */
+  /** Send the draft; draw the answer (also one a newer edit superseded, drawn meanwhile: see
+   * client.js). With `revert`, a bad field is shown at its input and the rest computed with its
+   * last valid value. Resolves the client's answer ({bundle} | {error, field} | {stale}). */
   async function submit({ reframe = false, revert = false, refresh = false, whole = null } = {}) {
     lastRevert = revert;
     const user = draft;
@@ -86,6 +86,21 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
       }
     }
     revision++;
+    if (res.superseded) {
+      // A newer draft is being computed (client.js): this answer is drawn meanwhile; the form,
+      // the messages and storage wait for the newest (they show what the user typed since).
+      text = sceneText(sent);
+      valid = sent.arm === 'auto' ? { ...res.bundle.scene, arm: 'auto' } : res.bundle.scene;
+      drawnState = {
+        draft: structuredClone(valid),
+        fieldErrors: new Map(errors),
+        general: '',
+        locks: { ...locks },
+      };
+      await onDrawn(res.bundle, { reframe });
+      document.body.dataset.revision = String(revision);
+      return res;
+    }
     if (!refresh) pageMessage = false;
     // A refresh (the same draft on a new worker) keeps the messages shown, also one of the page
     // itself (an unreadable file), found by the soak: a refresh must change nothing.

@@ -36,6 +36,11 @@ const LAGS_TO_ADAPT = 3;
 /** A frame whose WebGL work is still running after this long is no longer waited for (the
  * fence of a lost context never signals). */
 const GPU_WAIT_MAX_MS = 3000;
+/** How often a fence's status is read (a read answers within ~1 ms here). */
+const FENCE_POLL_MS = 2;
+/** A frame expected to take the GPU longer is drawn into its targets and shown once done (see
+ * gpuBusy): in software compositing a longer one onto the canvas is a long task. */
+const SLOW_FRAME_MS = 50;
 /** Fast frames: the resolution scale follows the time between them, within these bounds. */
 const SCALE_MIN = 0.35;
 const FAST_TARGET_MS = 50;
@@ -104,31 +109,57 @@ export function createViews(
     pixelRatio: 1,
     multisample,
     gpuWaits: 0, // animation frames that drew nothing: the GPU was busy with the last frame
+    shownTag: 0, // the tag of the scene the canvas shows (bench/fluid.mjs: results shown)
   };
   // GPU back-pressure. Chromium without a GPU composites the page in software: at the commit of
   // every frame that drew into the canvas it reads the canvas back, and the main thread waits
-  // there for all the WebGL work queued before (a full frame of the 100,001-frame scene: 300–500 ms
-  // of SwiftShader, a long task). So a frame is drawn only once the GPU finished the one before
-  // (a fence), and the full and fast frames are drawn into their targets in one animation frame
-  // and shown (copied to the canvas) in a later one, once done: the main thread never waits for
-  // SwiftShader, and a frame that would be late is not drawn (playback shows the next one).
+  // there for all the WebGL work queued before — a long task for any frame that takes SwiftShader
+  // over 50 ms: a full frame (150–310 ms for the presets, 300–500 ms for the 100,001-frame scene),
+  // a fast frame of that scene (~200 ms). Full frames are drawn into their targets in one
+  // animation frame and copied to the canvas in a later one, once a fence says the GPU is done;
+  // meanwhile nothing else is drawn (nothing queues behind them), and the cache's build steps
+  // (offscreen) wait for their fences too; playback does not draw fast frames known to be slow
+  // while the cache is built. Fast frames while the camera moves or a slider is dragged go onto
+  // the canvas at once: the wait at their commit paces the page (inputs, results) to what
+  // SwiftShader shows — deferred, they showed 5–8 results a second instead of 13–17
+  // (bench/fluid.mjs drag, fallback). Every frame's GPU time is measured by a fence polled in
+  // short timeouts (`cost`).
   const gl = renderer.getContext();
-  let fence = null;
-  let fenceAt = 0;
-  let pending = null; // { mode, version }: a frame drawn into the targets, not shown yet
+  let fence = null; // the last deferred frame's or build step's: nothing is drawn until it is done
+  let probe = null; // a direct frame's, measuring only
+  let pending = null; // { mode, version, tag }: a frame drawn into the targets, not shown yet
+  let tag = 0; // what the scene holds (main.js: the bundle's revision), reported when shown
+  /** Measured GPU ms of a full frame, a fast frame, a composite (0: not yet). */
+  const cost = { full: 0, fast: 0, composite: 0 };
+  stats.cost = cost;
+  /** The GPU ms a fast frame is expected to take: measured, else guessed from a full frame's
+   * (fast/full: 0.18 for the default scene, 0.42 for the 100,001-frame one). */
+  const fastCost = () => cost.fast || 0.5 * cost.full;
   function gpuBusy() {
     if (!fence) return false;
-    const done = gl.getSyncParameter(fence, gl.SYNC_STATUS) === gl.SIGNALED;
-    if (!done && performance.now() - fenceAt < GPU_WAIT_MAX_MS && !gl.isContextLost()) return true;
-    gl.deleteSync(fence);
+    if (!fence.done && performance.now() - fence.at < GPU_WAIT_MAX_MS && !gl.isContextLost()) return true;
     fence = null;
     return false;
   }
-  function fenced() {
-    if (fence) gl.deleteSync(fence);
-    fence = gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0);
-    fenceAt = performance.now();
+  /** A fence after the work queued so far, polled until the GPU is done (then `done`), which
+   * records the GPU time of `mode`'s frame in `cost`. */
+  function fenced(mode) {
+    const sync = gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0);
     gl.flush();
+    const f = { sync, at: performance.now(), done: false };
+    const poll = () => {
+      const lost = gl.isContextLost();
+      if (!lost && gl.getSyncParameter(sync, gl.SYNC_STATUS) !== gl.SIGNALED) {
+        if (performance.now() - f.at < GPU_WAIT_MAX_MS) setTimeout(poll, FENCE_POLL_MS);
+        return;
+      }
+      f.done = true;
+      if (!lost) gl.deleteSync(sync);
+      const ms = performance.now() - f.at;
+      if (mode in cost) cost[mode] = cost[mode] ? 0.5 * (cost[mode] + ms) : ms;
+    };
+    setTimeout(poll, FENCE_POLL_MS);
+    return f;
   }
 
   function changed() {
@@ -374,9 +405,10 @@ export function createViews(
     if (pending) {
       // Shown even if something changed since it was drawn (the camera moving every frame would
       // otherwise never show one): the next step draws the change.
-      show(pending.mode, true, pending.version);
+      // No fence: the copy is cheap, and in software compositing this frame's commit waits
+      // for it anyway (a fence here made a fast frame cost two more animation frames).
+      show(pending.mode, true, pending.version, pending.tag);
       pending = null;
-      fenced();
       return true;
     }
     const t = performance.now();
@@ -389,7 +421,11 @@ export function createViews(
       draw(burst ? 'fast' : 'full', shown.mode === 'none');
     } else if (frameDirty) {
       if (comp.ready(version)) draw('composite');
-      else {
+      else if (fastCost() > SLOW_FRAME_MS) {
+        // Playback before the static layer is cached, fast frames slow (the 100,001-frame
+        // scene's: ~200 ms, a long task each): the cache is built first, the timeline going on.
+        if (settled) step();
+      } else {
         draw('fast');
         if (settled) step();
       }
@@ -406,11 +442,11 @@ export function createViews(
   function step() {
     comp.buildStep(version, MASKS);
     stats.cacheSteps++;
-    fenced();
+    fence = fenced('step');
   }
 
-  /** Draw both views by `mode`: the full and fast frames into their targets, shown once the GPU
-   * is done with them (update), unless `now` (tools, snapshots: on the canvas at once). */
+  /** Draw both views by `mode`: a full frame into its targets, shown once the GPU is done with
+   * it (update), unless `now` (the page's first frame, tools, snapshots: on the canvas at once). */
   function draw(mode, now = false) {
     if (mode === 'fast') {
       // Adapt the resolution to the time between fast frames (what the renderer keeps up with).
@@ -423,16 +459,18 @@ export function createViews(
       }
       stats.scale = scale;
     }
-    const later = !now && mode !== 'composite';
+    const later = !now && mode === 'full';
     viewRects().forEach((g, i) => {
       if (mode === 'full') comp.full(i, MASKS[i], g, later);
       else if (mode === 'fast') comp.fast(i, MASKS[i], g, scale, later);
       else comp.composite(i, MASKS[i], g, multisample);
     });
     stats[mode]++;
-    pending = later ? { mode, version } : null;
+    pending = later ? { mode, version, tag } : null;
     if (!later) show(mode);
-    fenced();
+    // A deferred frame's fence holds the views; a direct one's only measures (one at a time).
+    if (later) fence = fenced(mode);
+    else if (!probe || probe.done) probe = fenced(mode);
   }
 
   /** The views' rects in canvas pixels, WebGL's origin (bottom-left). The size layout() saw (kept
@@ -445,9 +483,10 @@ export function createViews(
 
   /** The canvas shows both views drawn by `mode` at static state `v`; `copy`: a full or fast
    * frame drawn into the targets earlier, copied to the canvas now. */
-  function show(mode, copy = false, v = version) {
+  function show(mode, copy = false, v = version, t = tag) {
     if (copy) viewRects().forEach((g, i) => comp.present(i, mode, g));
     shown = { version: v, mode };
+    stats.shownTag = t;
     if (mode === 'full') {
       // At rest: playback starts multisampled again.
       multisample = true;
@@ -531,6 +570,14 @@ export function createViews(
     invalidate,
     settle,
     invalidateFrame,
+    /** What the scene holds now (any number; main.js: the bundle's revision): stats.shownTag
+     * says when the canvas shows it. */
+    set tag(t) {
+      tag = t;
+    },
+    get tag() {
+      return tag;
+    },
     compile,
     warm,
     stats,
