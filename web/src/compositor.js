@@ -200,13 +200,13 @@ export function createCompositor(renderer, scene, camera) {
     if (!later) toCanvas(rt, r);
   }
 
-  /** Show view i's last frame drawn `later` by full() or fast() (`mode`) in its rect `r`. */
+  /** Show view i's last frame drawn `later` by full() (`mode` 'full') in its rect `r`. */
   function present(i, mode, r) {
     if (views[i][mode]) toCanvas(views[i][mode], r);
   }
 
-  /** The whole of view i, not multisampled, at `scale` of the resolution; `later` as full(). */
-  function fast(i, m, r, scale, later = false) {
+  /** The whole of view i, not multisampled, at `scale` of the resolution. */
+  function fast(i, m, r, scale) {
     const v = views[i];
     delete v.prevBox;
     const w = Math.max(1, Math.round(v.w * scale));
@@ -227,7 +227,7 @@ export function createCompositor(renderer, scene, camera) {
       for (const o of glass) o.material.forceSinglePass = false;
       for (const o of swapped) [o.geometry, o.userData.fastGeometry] = [o.userData.fastGeometry, o.geometry];
     }
-    if (!later) toCanvas(rt, r);
+    toCanvas(rt, r);
   }
 
   /** The visible objects under `mask` that have a fast geometry. */

@@ -38,8 +38,8 @@ const LAGS_TO_ADAPT = 3;
 const GPU_WAIT_MAX_MS = 3000;
 /** How often a fence's status is read (a read answers within ~1 ms here). */
 const FENCE_POLL_MS = 2;
-/** A frame expected to take the GPU longer is drawn into its targets and shown once done (see
- * gpuBusy): in software compositing a longer one onto the canvas is a long task. */
+/** Fast frames expected to take the GPU longer are not drawn by playback while the static cache
+ * is built (see gpuBusy): in software compositing a longer frame onto the canvas is a long task. */
 const SLOW_FRAME_MS = 50;
 /** Fast frames: the resolution scale follows the time between them, within these bounds. */
 const SCALE_MIN = 0.35;
@@ -377,7 +377,7 @@ export function createViews(
 
   /** One animation-loop step: draw both views if needed, by the cheapest path that shows the
    * current state; else restore full quality at rest; else build the static cache. Nothing while
-   * the GPU is busy with the last frame (see gpuBusy); a full or fast frame drawn into the
+   * the GPU is busy with a full frame or a build step (see gpuBusy); a full frame drawn into the
    * targets is shown in the first step after the GPU finished it. Returns whether the canvas
    * changed. */
   let moving = false;
@@ -403,10 +403,8 @@ export function createViews(
       return false;
     }
     if (pending) {
-      // Shown even if something changed since it was drawn (the camera moving every frame would
-      // otherwise never show one): the next step draws the change.
-      // No fence: the copy is cheap, and in software compositing this frame's commit waits
-      // for it anyway (a fence here made a fast frame cost two more animation frames).
+      // Shown even if something changed since it was drawn (the next step draws the change). No
+      // fence: the copy is cheap, and in software compositing this frame's commit waits for it.
       show(pending.mode, true, pending.version, pending.tag);
       pending = null;
       return true;
@@ -462,7 +460,7 @@ export function createViews(
     const later = !now && mode === 'full';
     viewRects().forEach((g, i) => {
       if (mode === 'full') comp.full(i, MASKS[i], g, later);
-      else if (mode === 'fast') comp.fast(i, MASKS[i], g, scale, later);
+      else if (mode === 'fast') comp.fast(i, MASKS[i], g, scale);
       else comp.composite(i, MASKS[i], g, multisample);
     });
     stats[mode]++;
@@ -481,8 +479,8 @@ export function createViews(
     return rects.map((r) => ({ x: r.x, y: h - r.y - r.h, w: r.w, h: r.h }));
   }
 
-  /** The canvas shows both views drawn by `mode` at static state `v`; `copy`: a full or fast
-   * frame drawn into the targets earlier, copied to the canvas now. */
+  /** The canvas shows both views drawn by `mode` at static state `v`; `copy`: a full frame drawn
+   * into the targets earlier, copied to the canvas now. */
   function show(mode, copy = false, v = version, t = tag) {
     if (copy) viewRects().forEach((g, i) => comp.present(i, mode, g));
     shown = { version: v, mode };
