@@ -571,23 +571,20 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
     const measured = Boolean(window.__vcProbe);
     views.renderer.setAnimationLoop((now) => {
       const t0 = performance.now();
-      // Half-way through drawing a bundle nothing is drawn: a frame of the half-drawn scene
-      // cost the GPU what the finished one does (300–500 ms in software WebGL), and the
-      // finished one then waited behind it.
+      // Half-way through drawing a bundle nothing is drawn: a frame of the half-drawn scene cost
+      // the GPU what the finished one does (300–500 ms), and the finished one waited behind it.
       let drew = false;
       if (!drawing) {
         timeline.tick(now);
         drew = views.update();
       }
-      // The canvas shows a newer bundle: a scene waiting behind it goes to the worker now
-      // (client.js), so that results come no faster than they are shown.
+      // The canvas shows a newer bundle: a scene waiting behind it goes to the worker (client.js).
       if (views.stats.shownTag !== shownTag) {
         shownTag = views.stats.shownTag;
         client.drawn();
       }
       if (measured) performance.measure('velocurve:frame', { start: t0, end: performance.now() });
-      // The first frame that put the scene on the canvas (views.js draws a full frame into its
-      // targets, then shows it once the GPU is done).
+      // The first frame that put the scene on the canvas.
       if (first && drew) {
         first = false;
         performance.mark('velocurve:first-frame');

@@ -112,18 +112,16 @@ export function createViews(
     shownTag: 0, // the tag of the scene the canvas shows (bench/fluid.mjs: results shown)
   };
   // GPU back-pressure. Chromium without a GPU composites the page in software: at the commit of
-  // every frame that drew into the canvas it reads the canvas back, and the main thread waits
-  // there for all the WebGL work queued before — a long task for any frame that takes SwiftShader
-  // over 50 ms: a full frame (150–310 ms for the presets, 300–500 ms for the 100,001-frame scene),
-  // a fast frame of that scene (~200 ms). Full frames are drawn into their targets in one
-  // animation frame and copied to the canvas in a later one, once a fence says the GPU is done;
-  // meanwhile nothing else is drawn (nothing queues behind them), and the cache's build steps
-  // (offscreen) wait for their fences too; playback does not draw fast frames known to be slow
+  // every frame that drew into the canvas it reads the canvas back, the main thread waiting for
+  // the WebGL work queued before — a long task for a frame over 50 ms of SwiftShader: a full
+  // frame (150–310 ms for the presets, 300–500 ms for the 100,001-frame scene), a fast frame of
+  // that scene (~200 ms). Full frames are drawn into their targets, then copied to the canvas in
+  // a later animation frame once a fence says the GPU is done, nothing drawn meanwhile; the
+  // cache's build steps wait for their fences too; playback draws no fast frame known to be slow
   // while the cache is built. Fast frames while the camera moves or a slider is dragged go onto
-  // the canvas at once: the wait at their commit paces the page (inputs, results) to what
-  // SwiftShader shows — deferred, they showed 5–8 results a second instead of 13–17
-  // (bench/fluid.mjs drag, fallback). Every frame's GPU time is measured by a fence polled in
-  // short timeouts (`cost`).
+  // the canvas at once: their commit paces the page to what SwiftShader shows (deferred, a drag
+  // showed 5–8 results a second instead of 13–17: bench/fluid.mjs, fallback). Every frame's GPU
+  // time is measured by a fence polled in short timeouts (`cost`).
   const gl = renderer.getContext();
   let fence = null; // the last deferred frame's or build step's: nothing is drawn until it is done
   let probe = null; // a direct frame's, measuring only
