@@ -124,6 +124,10 @@ export async function openPage(browser, url, { width = 1280, height = 720, color
 
 /** Count pixels of each view's half of the canvas that differ from the clear colour. */
 export async function nonBackgroundPixels(page) {
+  // Once the canvas shows the current scene (a full frame reaches it when the GPU has drawn it).
+  await page.waitForFunction(() => window.__velocurveRender?.stats.shownCurrent !== false, null, {
+    timeout: 10000,
+  });
   return page.evaluate(() => {
     const src = document.getElementById('gl');
     const c = document.createElement('canvas');

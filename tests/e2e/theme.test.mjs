@@ -12,8 +12,12 @@ useBrowser((s) => ({ server, browser } = s));
 /** The theme as the page shows it: <html data-theme>, the body colour, the views' corner pixel
  * and the colour of the v(t) plot's axis labels. */
 async function looks(page) {
-  // After the next drawn frame (the views draw in the animation loop).
+  // After the next drawn frame (the views draw in the animation loop; a full frame reaches the
+  // canvas once the GPU has drawn it: views.js stats.shownCurrent).
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  await page.waitForFunction(() => window.__velocurveRender?.stats.shownCurrent !== false, null, {
+    timeout: 10000,
+  });
   return page.evaluate(() => {
     const src = document.getElementById('gl');
     const c = document.createElement('canvas');

@@ -33,13 +33,12 @@ const CACHE_IDLE_MS = 1000;
  * next full-quality frame (at rest). */
 const LAG_WINDOW = 8;
 const LAGS_TO_ADAPT = 3;
-/** A frame whose WebGL work is still running after this long is no longer waited for (the
- * fence of a lost context never signals). */
+/** A frame still running on the GPU after this long is no longer waited for (a lost context). */
 const GPU_WAIT_MAX_MS = 3000;
 /** How often a fence's status is read (a read answers within ~1 ms here). */
 const FENCE_POLL_MS = 2;
-/** Fast frames expected to take the GPU longer are not drawn by playback while the static cache
- * is built (see gpuBusy): in software compositing a longer frame onto the canvas is a long task. */
+/** Playback draws no fast frame expected to take the GPU longer while the cache is built (see
+ * gpuBusy): in software compositing, a longer frame onto the canvas is a long task. */
 const SLOW_FRAME_MS = 50;
 /** Fast frames: the resolution scale follows the time between them, within these bounds. */
 const SCALE_MIN = 0.35;
@@ -95,8 +94,7 @@ export function createViews(
   let lastFast = -Infinity;
   let multisample = true; // playback's moving objects (see LAG_WINDOW)
   let lags = []; // whether each of the last frame changes passed over frames
-  /** Frames drawn by each path, the current fast scale and whether playback multisamples the
-   * moving objects (read by bench/fluid.mjs). */
+  /** Frames drawn by each path, the fast scale, whether playback multisamples (bench/fluid.mjs). */
   const stats = {
     full: 0,
     fast: 0,
@@ -104,6 +102,9 @@ export function createViews(
     cacheSteps: 0,
     get cacheReady() {
       return comp.ready(version);
+    },
+    get shownCurrent() {
+      return shown.version === version && !pending; // not while a full frame is in flight
     },
     scale,
     pixelRatio: 1,
@@ -130,8 +131,8 @@ export function createViews(
   /** Measured GPU ms of a full frame, a fast frame, a composite (0: not yet). */
   const cost = { full: 0, fast: 0, composite: 0 };
   stats.cost = cost;
-  /** The GPU ms a fast frame is expected to take: measured, else guessed from a full frame's
-   * (fast/full: 0.18 for the default scene, 0.42 for the 100,001-frame one). */
+  /** A fast frame's expected GPU ms: measured, else half a full frame's (0.18 of it for the
+   * default scene, 0.42 for the 100,001-frame one). */
   const fastCost = () => cost.fast || 0.5 * cost.full;
   function gpuBusy() {
     if (!fence) return false;
