@@ -147,7 +147,7 @@ export function createViews(
     gl.flush();
     const f = { sync, at: performance.now(), done: false };
     const poll = () => {
-      const lost = gl.isContextLost();
+      const lost = gl.isContextLost() || !sync; // a lost context makes no fence
       if (!lost && gl.getSyncParameter(sync, gl.SYNC_STATUS) !== gl.SIGNALED) {
         if (performance.now() - f.at < GPU_WAIT_MAX_MS) setTimeout(poll, FENCE_POLL_MS);
         return;
