@@ -42,19 +42,13 @@ test('a frame reaches the canvas only once the GPU finished it', async () => {
   assert.deepEqual(held, before, 'the canvas kept the frame before while the GPU was busy');
   assert.ok(waits1 - waits0 >= 5, `animation frames waited for the GPU (${waits1 - waits0})`);
   await page.evaluate(() => (window.__hold = false));
-  await page.waitForFunction(
-    () => {
-      const gl = document.getElementById('gl');
-      const c = document.createElement('canvas');
-      c.width = gl.width;
-      c.height = gl.height;
-      const ctx = c.getContext('2d');
-      ctx.drawImage(gl, 0, 0);
-      const [r, g, b] = ctx.getImageData(2, 2, 1, 1).data;
-      return r > 200 && g < 40 && b < 40;
-    },
-    null,
-    { timeout: 5000 },
-  );
+  // Released: the red clear colour reaches the canvas (read every 50 ms, for at most 5 s).
+  const red = ([r, g, b]) => r > 200 && g < 40 && b < 40;
+  let shown = held;
+  for (let t = 0; t < 5000 && !red(shown); t += 50) {
+    await page.waitForTimeout(50);
+    shown = await corner();
+  }
+  assert.ok(red(shown), `the change is shown once released: ${shown}`);
   assert.deepEqual(errors, []);
 });

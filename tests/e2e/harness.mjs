@@ -122,12 +122,18 @@ export async function openPage(browser, url, { width = 1280, height = 720, color
   return { page, errors };
 }
 
-/** Count pixels of each view's half of the canvas that differ from the clear colour. */
-export async function nonBackgroundPixels(page) {
-  // Once the canvas shows the current scene (a full frame reaches it when the GPU has drawn it).
-  await page.waitForFunction(() => window.__velocurveRender?.stats.shownCurrent !== false, null, {
+/** Wait until the canvas shows the current scene (views.js: a full frame reaches the canvas once
+ * the GPU has drawn it, stats.shownCurrent). */
+export function untilShown(page) {
+  return page.waitForFunction(() => window.__velocurveRender?.stats.shownCurrent !== false, null, {
     timeout: 10000,
   });
+}
+
+/** Count pixels of each view's half of the canvas that differ from the clear colour, once it
+ * shows the current scene. */
+export async function nonBackgroundPixels(page) {
+  await untilShown(page);
   return page.evaluate(() => {
     const src = document.getElementById('gl');
     const c = document.createElement('canvas');

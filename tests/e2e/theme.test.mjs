@@ -4,7 +4,7 @@
 // autoplays.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { openPage, pageState, nonBackgroundPixels, useBrowser, shotPath } from './harness.mjs';
+import { openPage, pageState, nonBackgroundPixels, useBrowser, shotPath, untilShown } from './harness.mjs';
 
 let server, browser;
 useBrowser((s) => ({ server, browser } = s));
@@ -12,12 +12,9 @@ useBrowser((s) => ({ server, browser } = s));
 /** The theme as the page shows it: <html data-theme>, the body colour, the views' corner pixel
  * and the colour of the v(t) plot's axis labels. */
 async function looks(page) {
-  // After the next drawn frame (the views draw in the animation loop; a full frame reaches the
-  // canvas once the GPU has drawn it: views.js stats.shownCurrent).
+  // After the next drawn frame (the views draw in the animation loop), once it is on the canvas.
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-  await page.waitForFunction(() => window.__velocurveRender?.stats.shownCurrent !== false, null, {
-    timeout: 10000,
-  });
+  await untilShown(page);
   return page.evaluate(() => {
     const src = document.getElementById('gl');
     const c = document.createElement('canvas');

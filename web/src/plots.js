@@ -151,13 +151,9 @@ export function createPlots(canvasV, canvasDs, canvasErr) {
   });
   plotE.overlay = (ctx) => fE && drawCursor(ctx, fE, cursorT);
 
-  /** New data from a bundle. */
-  /** Show `bundle`'s data. */
+  /** Show `bundle`'s data, at once. */
   function setData(bundle) {
-    computeData(bundle);
-    plotV.redraw();
-    plotD.redraw();
-    if (data.errT) plotE.redraw();
+    for (const stage of dataStages(bundle)) stage();
   }
 
   function computeData(bundle) {

@@ -121,15 +121,15 @@ export function createViews(
   // cache's build steps wait for their fences too; playback draws no fast frame known to be slow
   // while the cache is built. Fast frames while the camera moves or a slider is dragged go onto
   // the canvas at once: their commit paces the page to what SwiftShader shows (deferred, a drag
-  // showed 5–8 results a second instead of 13–17: bench/fluid.mjs, fallback). Every frame's GPU
-  // time is measured by a fence polled in short timeouts (`cost`).
+  // showed 5–8 results a second instead of 13–17: bench/fluid.mjs, fallback). The full and fast
+  // frames' GPU time is measured by a fence polled in short timeouts (`cost`).
   const gl = renderer.getContext();
   let fence = null; // the last deferred frame's or build step's: nothing is drawn until it is done
   let probe = null; // a direct frame's, measuring only
   let pending = null; // { mode, version, tag }: a frame drawn into the targets, not shown yet
   let tag = 0; // what the scene holds (main.js: the bundle's revision), reported when shown
-  /** Measured GPU ms of a full frame, a fast frame, a composite (0: not yet). */
-  const cost = { full: 0, fast: 0, composite: 0 };
+  /** Measured GPU ms of a full frame and of a fast frame (0: not yet). */
+  const cost = { full: 0, fast: 0 };
   stats.cost = cost;
   /** A fast frame's expected GPU ms: measured, else half a full frame's (0.18 of it for the
    * default scene, 0.42 for the 100,001-frame one). */
@@ -155,7 +155,7 @@ export function createViews(
       f.done = true;
       if (!lost) gl.deleteSync(sync);
       const ms = performance.now() - f.at;
-      if (mode in cost) cost[mode] = cost[mode] ? 0.5 * (cost[mode] + ms) : ms;
+      if (mode in cost) cost[mode] = cost[mode] ? 0.5 * (cost[mode] + ms) : ms; // not 'step'
     };
     setTimeout(poll, FENCE_POLL_MS);
     return f;
@@ -465,9 +465,10 @@ export function createViews(
     stats[mode]++;
     pending = later ? { mode, version, tag } : null;
     if (!later) show(mode);
-    // A deferred frame's fence holds the views; a direct one's only measures (one at a time).
+    // A deferred frame's fence holds the views; a fast frame's only measures (one at a time;
+    // composites, the playback path, are not polled).
     if (later) fence = fenced(mode);
-    else if (!probe || probe.done) probe = fenced(mode);
+    else if (mode === 'fast' && (!probe || probe.done)) probe = fenced(mode);
   }
 
   /** The views' rects in canvas pixels, WebGL's origin (bottom-left). The size layout() saw (kept
@@ -571,9 +572,6 @@ export function createViews(
      * says when the canvas shows it. */
     set tag(t) {
       tag = t;
-    },
-    get tag() {
-      return tag;
     },
     compile,
     warm,
