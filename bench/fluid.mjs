@@ -47,12 +47,13 @@ function fluidProbe() {
     // The first frame is on screen once the browser starts the next one: the animation frame
     // after it starts when that frame's commit is done (in software compositing, once the canvas
     // was read back, i.e. SwiftShader drew it).
-    if (P.presented === undefined) {
-      const first = performance.getEntriesByName('velocurve:first-frame')[0];
-      if (first && s > first.startTime) {
-        P.presented = s;
-        performance.mark('velocurve:first-frame-presented', { startTime: s });
-      }
+    // The same for the first complete frame (views.js: the first frame may leave the surfaces
+    // and arrows to the next).
+    for (const name of ['velocurve:first-frame', 'velocurve:first-complete']) {
+      const done = `${name}-presented`;
+      if (performance.getEntriesByName(done).length) continue;
+      const mark = performance.getEntriesByName(name)[0];
+      if (mark && s > mark.startTime) performance.mark(done, { startTime: s });
     }
     if (!P.recording) return;
     const frame = Number(document.querySelector('[data-tl="slider"]')?.value ?? -1);
@@ -85,20 +86,31 @@ async function pixelRatio(page) {
 /** Time to the first rendered frame: the page's 'velocurve:first-frame' mark (end of the first
  * animation frame that drew the scene) and the next animation frame after it (the one Chromium
  * starts once the drawn frame went to the compositor). */
+/** How long firstFrame leaves the page alone after navigation. */
+const FIRST_QUIET_MS = 3000;
+
 export async function firstFrame(browser, url, viewport) {
   const { context, page, errors } = await newPage(browser, viewport);
   try {
-    await page.goto(url);
-    await page.waitForSelector('body[data-ready="true"]', { timeout: 120000 });
-    await page.waitForFunction(() => performance.getEntriesByName('velocurve:first-frame').length > 0, null, {
-      timeout: 120000,
-    });
-    await page.waitForTimeout(300);
+    // Nothing is asked of the page until it has had time to show its first frame: Playwright's
+    // first question evaluates its injected script in the page (~60 ms of the main thread),
+    // which after a `goto` that waits for the load event fell in the middle of the start-up.
+    await page.goto(url, { waitUntil: 'commit' });
+    await new Promise((ok) => setTimeout(ok, FIRST_QUIET_MS));
+    await page.waitForFunction(
+      () => performance.getEntriesByName('velocurve:first-frame-presented').length > 0,
+      null,
+      {
+        timeout: 120000,
+      },
+    );
     const r = await page.evaluate(() => {
       const m = (n) => performance.getEntriesByName(n)[0]?.startTime ?? null;
       return {
         first_frame_ms: m('velocurve:first-frame'),
         presented_ms: m('velocurve:first-frame-presented'),
+        complete_ms: m('velocurve:first-complete'),
+        complete_presented_ms: m('velocurve:first-complete-presented'),
         ready_ms: m('velocurve:ready'),
         // The start-up's steps (main.js): views made, first frame's programs warmed, the first
         // answer drawn.
@@ -365,6 +377,7 @@ function summarise(out, presets) {
     floor_raf_per_s: med(out.floor, 'raf_per_s'),
     first_frame_ms: med(out.first, 'first_frame_ms'),
     presented_ms: med(out.first, 'presented_ms'),
+    complete_presented_ms: med(out.first, 'complete_presented_ms'),
     ready_ms: med(out.first, 'ready_ms'),
     views_ms: med(out.first, 'views_ms'),
     warm_ms: med(out.first, 'warm_ms'),
@@ -432,7 +445,10 @@ export function fluidBudgets(sum, B = FLUID_BUDGETS) {
     shown,
     B.first_frame_ms,
     shown <= B.first_frame_ms,
-    `drawn by ${Math.round(sum.first_frame_ms)} ms, data ready at ${Math.round(sum.ready_ms)} ms`,
+    `drawn by ${Math.round(sum.first_frame_ms)} ms, data ready at ${Math.round(sum.ready_ms)} ms` +
+      (Number.isFinite(sum.complete_presented_ms)
+        ? `; surfaces and arrows on screen at ${Math.round(sum.complete_presented_ms)} ms`
+        : ''),
   );
   for (const [p, r] of Object.entries(sum.playback)) {
     const fps = Math.min(r.raf_per_s, r.distinct_frames_per_s);
@@ -475,7 +491,7 @@ export function fluidLines(sum) {
     `fluid: WebGL renderer "${sum.renderer}"` +
       (sum.gpu ? '' : ' — no GPU here: software WebGL; a real GPU was not measured'),
     `fluid: floor (a canvas of that size only cleared every frame): ${f(sum.floor_raf_per_s)} rAF/s on this machine now`,
-    `fluid: first frame drawn by ${f(sum.first_frame_ms, 0)} ms, on screen at ${f(sum.presented_ms, 0)} ms (data ready ${f(sum.ready_ms, 0)} ms; views made at ${f(sum.views_ms, 0)}, warmed at ${f(sum.warm_ms, 0)}, first answer drawn from ${f(sum.answer_ms, 0)} ms)`,
+    `fluid: first frame (curve, markers, arms) drawn by ${f(sum.first_frame_ms, 0)} ms, on screen at ${f(sum.presented_ms, 0)} ms, the first complete one (surfaces, arrows) at ${f(sum.complete_presented_ms, 0)} ms (data ready ${f(sum.ready_ms, 0)} ms; views made at ${f(sum.views_ms, 0)}, warmed at ${f(sum.warm_ms, 0)}, first answer drawn from ${f(sum.answer_ms, 0)} ms)`,
   ];
   for (const [p, r] of Object.entries(sum.playback))
     lines.push(

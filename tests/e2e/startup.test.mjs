@@ -1,6 +1,7 @@
 // Start-up (issue 15, the first frame): boot.js asks the worker for the first scene before the
 // page builds its views, and the page uses that answer instead of asking again; the views make
-// the first frame's programs before the first scene arrives, so that the first frame links none.
+// the first frame's programs before the first scene arrives, so that the first frame links none;
+// the first frame leaves out the surfaces and arrows, the next animation frame draws everything.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
@@ -31,17 +32,53 @@ function startupProbe() {
   };
 }
 
+/** Installed before the page's scripts: after each animation frame in which the views drew
+ * (views.js stats: frames by path), what they drew, whether the canvas shows the current scene
+ * and how many of its pixels differ from the clear colour — for the first three such frames. */
+function framesProbe() {
+  const log = (window.__frames = []);
+  const raf = window.requestAnimationFrame.bind(window);
+  let n = 0; // animation frames (callbacks of one frame share its time)
+  let frameTime = null;
+  let last = '';
+  window.requestAnimationFrame = (cb) =>
+    raf((t) => {
+      cb(t);
+      if (t !== frameTime) [n, frameTime] = [n + 1, t];
+      const stats = window.__velocurveRender?.stats;
+      if (!stats || log.length >= 3) return;
+      const drawn = { first: stats.first, fast: stats.fast, full: stats.full };
+      if (JSON.stringify(drawn) === last || drawn.first + drawn.fast + drawn.full === 0) return;
+      last = JSON.stringify(drawn);
+      const src = document.getElementById('gl');
+      const c = document.createElement('canvas');
+      [c.width, c.height] = [src.width, src.height];
+      const ctx = c.getContext('2d');
+      ctx.drawImage(src, 0, 0);
+      const { data } = ctx.getImageData(0, 0, c.width, c.height);
+      let pixels = 0;
+      for (let i = 0; i < data.length; i += 4) {
+        const d = Math.abs(data[i] - 0x15) + Math.abs(data[i + 1] - 0x17) + Math.abs(data[i + 2] - 0x1c);
+        if (d > 24) pixels++;
+      }
+      log.push({ n, ...drawn, current: stats.shownCurrent, pixels: pixels / (c.width * c.height) });
+    });
+}
+
 async function start(hash = '') {
-  const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
+  const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, colorScheme: 'dark' });
   const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(String(e)));
   await page.addInitScript(startupProbe);
+  await page.addInitScript(framesProbe);
   await page.goto(server.url + hash);
   await page.waitForSelector('body[data-ready="true"]', { timeout: 30000 });
   await page.waitForFunction(() => performance.getEntriesByName('velocurve:first-frame').length > 0);
+  await page.waitForFunction(() => window.__frames.length >= 2);
   const r = await page.evaluate(() => ({
     log: window.__startup,
+    frames: window.__frames,
     marks: Object.fromEntries(performance.getEntriesByType('mark').map((m) => [m.name, m.startTime])),
   }));
   return { context, page, errors, ...r };
@@ -84,6 +121,24 @@ test('the first frame links no program: the views made them before the first sce
   assert.ok(warm < first);
   const late = links.filter((e) => e[1] > warm && e[1] <= first);
   assert.equal(late.length, 0, `${late.length} programs linked between the warm-up and the first frame`);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('the first frame draws the curve, markers and arms; the next animation frame everything', async () => {
+  const { context, errors, frames } = await start();
+  const [first, next] = frames;
+  assert.deepEqual([first.first, first.fast, first.full], [1, 0, 0], 'the first frame is the partial one');
+  assert.equal(first.current, false, 'which is not the current scene shown (tests wait for more)');
+  assert.ok(first.pixels > 0.003, `the first frame drew the curve and markers (${first.pixels})`);
+  assert.deepEqual([next.first, next.fast, next.full], [1, 1, 0], 'then a fast frame of everything');
+  assert.equal(next.n, first.n + 1, 'in the next animation frame');
+  assert.equal(next.current, true);
+  // The default scene's surfaces (a sphere and a plane) cover much of the views.
+  assert.ok(
+    next.pixels > 2 * first.pixels,
+    `the surfaces drawn: ${first.pixels} → ${next.pixels} of the pixels`,
+  );
   assert.deepEqual(errors, []);
   await context.close();
 });

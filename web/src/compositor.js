@@ -4,7 +4,8 @@
 // - full(i): the whole scene of view i, 4× multisampled, copied to the canvas: the frame at rest,
 //   the same pixels as a direct render.
 // - fast(i, s): the whole scene without multisampling at s × the resolution, scaled up: while
-//   the camera moves or new results arrive in quick succession (a slider drag).
+//   the camera moves or new results arrive in quick succession (a slider drag); and the page's
+//   first frame, without the transparent objects and arrows (views.js).
 // - composite(i): playback. Only the moving objects (arms, current markers: layer movingLayer;
 //   the arrows: overlayLayer) are drawn; the static layer comes from a cache built once per
 //   camera/scene/display change (build steps, one per animation frame when idle):
@@ -34,7 +35,7 @@
 import * as THREE from 'three';
 import { PEELS, QUAD_VERTEX, COPY, DEPTH_FILL, OVER } from './shaders.js';
 import { peelOf, peelUniforms, layeredOf, layerUniforms, withVariants } from './variants.js';
-import { objectKinds, standIn } from './warmup.js';
+import { warmKinds } from './warmup.js';
 
 /** Layers (views.js sets the camera): 0 and the view's layer (1, 2) are static opaque objects;
  * these four per view layer (1 linear, 2 velocity) the rest. */
@@ -60,6 +61,7 @@ export function masks(layer) {
   const overlay = [overlayLayer(layer)];
   return {
     full: mask([...opaque, ...glass, ...moving, ...overlay]),
+    first: mask([...opaque, ...moving]), // the page's first frame (views.js)
     static: mask([...opaque, ...glass]),
     opaque: mask(opaque),
     glass: mask(glass),
@@ -205,8 +207,9 @@ export function createCompositor(renderer, scene, camera) {
     if (views[i][mode]) toCanvas(views[i][mode], r);
   }
 
-  /** The whole of view i, not multisampled, at `scale` of the resolution. */
-  function fast(i, m, r, scale) {
+  /** The whole of view i (its `key` masks: 'first', the page's first frame, leaves out the
+   * transparent objects and the arrows), not multisampled, at `scale` of the resolution. */
+  function fast(i, m, r, scale, key = 'full') {
     const v = views[i];
     delete v.prevBox;
     const w = Math.max(1, Math.round(v.w * scale));
@@ -222,7 +225,7 @@ export function createCompositor(renderer, scene, camera) {
     const swapped = fastObjects(m.full);
     for (const o of swapped) [o.geometry, o.userData.fastGeometry] = [o.userData.fastGeometry, o.geometry];
     try {
-      renderInto(rt, m.full);
+      renderInto(rt, m[key]);
     } finally {
       for (const o of glass) o.material.forceSinglePass = false;
       for (const o of swapped) [o.geometry, o.userData.fastGeometry] = [o.userData.fastGeometry, o.geometry];
@@ -462,41 +465,62 @@ export function createCompositor(renderer, scene, camera) {
     renderer.render(scene, camera);
     renderer.autoClear = auto;
   }
-  /** Start compiling the first full frame's shaders (the scene's and the copy quad's) without
-   * waiting for them: the GPU process compiles while this thread goes on (warm then finds them
-   * linked). */
-  function compile(allMasks) {
+  /** Start compiling the shaders of the objects under the views' `key` masks ('first': what
+   * the page's first frame draws, 'full': all) and the copy quad's, without waiting for them:
+   * the GPU process compiles while this thread goes on (warm then finds them linked). */
+  function compile(allMasks, key = 'full') {
     const keep = camera.layers.mask;
-    camera.layers.mask = allOf(allMasks, 'full');
+    camera.layers.mask = allOf(allMasks, key);
     renderer.compile(scene, camera);
     camera.layers.mask = keep;
     renderer.compile(new THREE.Mesh(quad.geometry, copyMat), ortho);
   }
 
-  /** Draw every kind of object of the scene once as the first full frame will (into a
-   * multisampled target, then copied to the canvas) with a stand-in triangle of the same
-   * attributes: software WebGL (SwiftShader) turns a shader into machine code when it is first
-   * drawn with a render state (a Vulkan pipeline), not when it is linked. Called before any
-   * object has vertices, while the worker computes the first scene (main.js); the first frame
-   * then finds its programs and pipelines made. Waits for the GPU process to link the programs
+  /** warmup.js warmKinds for the kinds of `keep`, in the formats of `path`'s frames. */
+  function warmPath(keep, path) {
+    const fast = path === 'fast';
+    warmKinds(renderer, scene, (o) => o !== fillQuad && keep(o), {
+      makeTarget: () => (fast ? target(1, 1, { linear: true }) : target(1, 1, { samples: 4 })),
+      render: renderInto,
+      copy: (rt, texture) => {
+        renderer.setRenderTarget(rt);
+        copyMat.uniforms.tSrc.value = texture;
+        drawQuad(copyMat);
+      },
+      singlePass: fast, // as fast frames draw double-sided glass (see fast)
+    });
+  }
+
+  /** Kinds made at start-up (the others: warmPlayback). */
+  const early = (o) => !o.userData.warmLater;
+
+  /** Make the render states of the page's first frame (views.js: fast, the curve, markers and
+   * arms only, 'first' masks) before any object has vertices, while the worker computes the
+   * first scene (views.js prepare): the first frame then finds its programs and pipelines made.
+   * Kinds only some scenes draw (`userData.warmLater`: ghosts, singular points) are left to
+   * warmPlayback. The canvas is not drawn into: in software compositing the page's next commit
+   * would read it back, waiting for all this. Waits for the GPU process to link the programs
    * (three.js reads their uniforms); the pipelines are made after it returns. */
   function warm(allMasks) {
-    const stand = objectKinds(scene, (o) => o !== fillQuad).map(standIn);
-    // A target of one pixel in the full target's formats: a render state made for it is the one
-    // the full target uses (and its clear and multisample resolve cost nothing).
-    const rt = target(1, 1, { samples: 4 });
-    for (const c of stand) scene.add(c);
-    try {
-      renderInto(rt, allOf(allMasks, 'full'));
-      toCanvas(rt, { x: 0, y: 0, w: 1, h: 1 });
-    } finally {
-      for (const c of stand) {
-        scene.remove(c);
-        c.geometry.dispose();
-        c.dispose?.();
-      }
-      rt.dispose();
-    }
+    const first = allOf(allMasks, 'first');
+    warmPath((o) => early(o) && (o.layers.mask & first) !== 0, 'fast');
+  }
+
+  /** The rest of the first complete frame's programs and render states (the surfaces, the
+   * arrows): called once the first frame is shown (queued before, its commit waited for them). */
+  function warmRest(allMasks) {
+    compile(allMasks, 'full');
+    const first = allOf(allMasks, 'first');
+    warmPath((o) => early(o) && (o.layers.mask & first) === 0, 'fast');
+  }
+
+  /** The same for full frames (multisampled), once: called when the first complete frame is
+   * shown. */
+  let fullWarm = false;
+  function warmFull() {
+    if (fullWarm) return;
+    fullWarm = true;
+    warmPath(early, 'full');
   }
 
   /** Start compiling what the static cache and playback need and the first frame does not: the
@@ -546,12 +570,16 @@ export function createCompositor(renderer, scene, camera) {
       renderInto(flat, allOf(allMasks, 'overlay'));
       flat.dispose();
       renderer.setRenderTarget(null);
+      // The kinds the start-up left out (warm): a later scene may draw them.
+      warmPath((o) => o.userData.warmLater, 'full');
     }, 500);
   }
 
   return {
     compile,
     warm,
+    warmRest,
+    warmFull,
     warmPlayback,
     resize,
     full,

@@ -111,9 +111,9 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
   ];
   const overlay = createOverlay(views.scene, $('math'));
   performance.mark('velocurve:views');
-  // The first frame's shaders compile in the GPU process while the page is built; their
-  // render states are made (views.warm) before the first scene is drawn.
-  views.compile();
+  // The first frame's shaders and render states are made while the page is built and the
+  // worker computes (views.prepare).
+  views.prepare();
   // The buffer layouts come from the core; every module reads them.
   setLayout(await client.layout());
   const plots = createPlots($('plot-v'), $('plot-ds'), $('plot-err'));
@@ -594,7 +594,5 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
     body.dataset.ready = 'true';
     events.dispatchEvent(new Event('ready'));
   }
-  views.warm();
-  performance.mark('velocurve:warm');
   return start();
 }

@@ -148,8 +148,10 @@ export const markerGeometry = (n) => MARKER_LODS.find(([most]) => n <= most)[1];
 const fastMarkerGeometry = (n) =>
   MARKER_LODS[Math.min(MARKER_LODS.findIndex(([most]) => n <= most) + 1, 2)][1];
 
-function markerMesh(geometry, material, capacity, layer) {
+function markerMesh(geometry, material, capacity, layer, warmLater = false) {
   const mesh = new THREE.InstancedMesh(geometry, material, capacity);
+  // Drawn for some scenes only: its programs are made after the first frame (compositor.js warm).
+  mesh.userData.warmLater = warmLater;
   mesh.layers.set(layer);
   mesh.count = 0;
   mesh.frustumCulled = false;
@@ -218,7 +220,7 @@ export function createObjects(scene) {
     depthWrite: false,
   });
   const ghostGeo = new THREE.SphereGeometry(1, 10, 6);
-  let ghosts = markerMesh(ghostGeo, ghostMat, 256, glassLayer(LAYER_VELOCITY));
+  let ghosts = markerMesh(ghostGeo, ghostMat, 256, glassLayer(LAYER_VELOCITY), true);
   ghosts.count = 0;
   scene.add(ghosts);
 
@@ -230,7 +232,13 @@ export function createObjects(scene) {
     ghosts.geometry = n > MARKER_LODS[0][0] ? markerGeometry(n) : ghostGeo;
     ghosts.userData.fastGeometry = fastMarkerGeometry(n);
     if (ghosts.instanceMatrix.count < n) {
-      const bigger = markerMesh(ghosts.geometry, ghostMat, Math.max(n, 2 * ghosts.instanceMatrix.count), 0);
+      const bigger = markerMesh(
+        ghosts.geometry,
+        ghostMat,
+        Math.max(n, 2 * ghosts.instanceMatrix.count),
+        0,
+        true,
+      );
       bigger.layers.mask = ghosts.layers.mask;
       scene.add(bigger);
       scene.remove(ghosts);
@@ -253,6 +261,7 @@ export function createObjects(scene) {
   );
   singular.count = 0;
   singular.frustumCulled = false;
+  singular.userData.warmLater = true; // see markerMesh
   scene.add(singular);
 
   const start = new THREE.Mesh(

@@ -19,7 +19,12 @@ export const PLOT_COLORS = {
  * only with the data; `overlay(place, w, h)` the cursor lines (drawCursor), which are elements
  * over the canvas rather than pixels in it: moving them redraws nothing. (Copying each plot's
  * static layer back to its canvas on every frame of playback cost software-rendered Chromium a
- * large part of the frame: five canvases; README, Performance, "Fluid without a GPU".) */
+ * large part of the frame: five canvases; README, Performance, "Fluid without a GPU".)
+ * Painted in the next animation frame, after the 3D views' (redraw), and sized by a
+ * ResizeObserver, whose first call comes with the page's first layout: sized and painted at
+ * once, the page's six plots read their layout while the page was being built, a layout of
+ * the whole page each, and 100–170 ms of the main thread went into them before the first 3D
+ * frame (profile of the start-up, issue 15). */
 export function createLayeredCanvas(canvas, draw) {
   // Drawn by the CPU (willReadFrequently asks Chromium for a canvas not rasterised on the GPU):
   // without a GPU, the GPU canvas is drawn by SwiftShader in the same process and thread as the
@@ -32,6 +37,8 @@ export function createLayeredCanvas(canvas, draw) {
   let w = 1;
   let h = 1;
   let dpr = 1;
+  let sized = false; // by the ResizeObserver's first call
+  let queued = false; // a paint in the next animation frame
   let at = { x: 0, y: 0 }; // the canvas's offset in its host, read when its size or data change
   function resize() {
     dpr = Math.min(window.devicePixelRatio || 1, 2);
@@ -39,10 +46,20 @@ export function createLayeredCanvas(canvas, draw) {
     h = Math.max(canvas.clientHeight, 1);
     canvas.width = Math.round(w * dpr);
     canvas.height = Math.round(h * dpr);
-    redraw();
+    sized = true;
+    paint();
   }
-  /** Repaint the canvas (call when the data changes), then the cursors. */
+  /** Repaint the canvas, then the cursors, in the next animation frame (call when the data
+   * changes; several calls before it paint once, with the data then). */
   function redraw() {
+    if (queued) return;
+    queued = true;
+    requestAnimationFrame(() => {
+      queued = false;
+      if (sized) paint();
+    });
+  }
+  function paint() {
     at = { x: canvas.offsetLeft, y: canvas.offsetTop };
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     ctx.clearRect(0, 0, w, h);
@@ -86,14 +103,15 @@ export function createLayeredCanvas(canvas, draw) {
     for (let i = used; i < cursors.length; i++) cursors[i].hidden = true;
   }
   new ResizeObserver(resize).observe(canvas);
-  resize();
   return {
     redraw,
     present,
     set overlay(f) {
       overlay = f;
     },
+    /** The canvas's size in CSS px (measured now if the ResizeObserver has not yet). */
     get size() {
+      if (!sized) resize();
       return { w, h };
     },
   };

@@ -200,7 +200,15 @@ export function createSpeedEditor(root, { onChange }) {
     plot.present();
   }
 
+  /** The frames for the data and canvas size now (the plot paints in the next animation frame:
+   * plotkit.js; a pointer or a test may come before). */
+  function fresh() {
+    const { w, h } = plot.size;
+    layout(w, h);
+  }
+
   function local(e) {
+    fresh();
     const r = canvas.getBoundingClientRect();
     return [e.clientX - r.left, e.clientY - r.top];
   }
@@ -251,7 +259,7 @@ export function createSpeedEditor(root, { onChange }) {
   canvas.addEventListener('pointermove', (e) => {
     if (!drag) {
       const [x, y] = local(e);
-      canvas.style.cursor = fv && hit(x, y) >= 0 ? 'grab' : 'crosshair';
+      canvas.style.cursor = hit(x, y) >= 0 ? 'grab' : 'crosshair';
       return;
     }
     const [x, y] = local(e);
@@ -374,6 +382,7 @@ export function createSpeedEditor(root, { onChange }) {
 
   /** Client coordinates of each knot (for tests and tooling). */
   function knotClientPositions() {
+    fresh();
     const r = canvas.getBoundingClientRect();
     return knots.map((k) => [r.left + fv.px(k.t), r.top + fv.py(k.v)]);
   }

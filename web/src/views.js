@@ -10,6 +10,7 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { createCompositor, masks } from './compositor.js';
+import { fenceAfter } from './fence.js';
 export { glassLayer, movingLayer, overlayLayer, GLASS_COMMON } from './compositor.js';
 
 export const LAYER_LINEAR = 1;
@@ -33,10 +34,6 @@ const CACHE_IDLE_MS = 1000;
  * next full-quality frame (at rest). */
 const LAG_WINDOW = 8;
 const LAGS_TO_ADAPT = 3;
-/** A frame still running on the GPU after this long is no longer waited for (a lost context). */
-const GPU_WAIT_MAX_MS = 3000;
-/** How often a fence's status is read (a read answers within ~1 ms here). */
-const FENCE_POLL_MS = 2;
 /** Playback draws no fast frame expected to take the GPU longer while the cache is built (see
  * gpuBusy): in software compositing, a longer frame onto the canvas is a long task. */
 const SLOW_FRAME_MS = 50;
@@ -55,6 +52,7 @@ export function createViews(
   // Not antialiased: compositor.js multisamples its own targets (the canvas's multisampling made
   // every frame of software WebGL pay for it, also those that only copy a cached layer).
   const renderer = new THREE.WebGLRenderer({ canvas, antialias: false, preserveDrawingBuffer: true });
+  canvas.style.visibility = 'hidden'; // until the first frame (see prepare)
   let clear = CLEAR;
   renderer.setClearColor(clear, 1);
   renderer.setScissorTest(true);
@@ -63,8 +61,7 @@ export function createViews(
   scene.add(ambient);
   const sun = new THREE.DirectionalLight(0xffffff, 1.6);
   // Lights light every layer (three.js gathers only the lights the camera's layers see).
-  ambient.layers.enableAll();
-  sun.layers.enableAll();
+  for (const light of [ambient, sun]) light.layers.enableAll();
   const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 1000);
   const MASKS = LAYERS.map(masks);
   const comp = createCompositor(renderer, scene, camera);
@@ -96,15 +93,13 @@ export function createViews(
   let lags = []; // whether each of the last frame changes passed over frames
   /** Frames drawn by each path, the fast scale, whether playback multisamples (bench/fluid.mjs). */
   const stats = {
-    full: 0,
-    fast: 0,
-    composite: 0,
-    cacheSteps: 0,
+    ...{ full: 0, fast: 0, composite: 0, first: 0, cacheSteps: 0 },
     get cacheReady() {
       return comp.ready(version);
     },
     get shownCurrent() {
-      return shown.version === version && !pending; // not while a full frame is in flight
+      // Not while a full frame is in flight, nor on the first frame (without the surfaces).
+      return shown.version === version && shown.mode !== 'first' && !pending;
     },
     scale,
     pixelRatio: 1,
@@ -136,30 +131,15 @@ export function createViews(
   const fastCost = () => cost.fast || 0.5 * cost.full;
   function gpuBusy() {
     if (!fence) return false;
-    if (!fence.done && performance.now() - fence.at < GPU_WAIT_MAX_MS && !gl.isContextLost()) return true;
+    if (!fence.done && !gl.isContextLost()) return true;
     fence = null;
     return false;
   }
-  /** A fence after the work queued so far, polled until the GPU is done (then `done`), which
-   * records the GPU time of `mode`'s frame in `cost`. */
-  function fenced(mode) {
-    const sync = gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0);
-    gl.flush();
-    const f = { sync, at: performance.now(), done: false };
-    const poll = () => {
-      const lost = gl.isContextLost() || !sync; // a lost context makes no fence
-      if (!lost && gl.getSyncParameter(sync, gl.SYNC_STATUS) !== gl.SIGNALED) {
-        if (performance.now() - f.at < GPU_WAIT_MAX_MS) setTimeout(poll, FENCE_POLL_MS);
-        return;
-      }
-      f.done = true;
-      if (!lost) gl.deleteSync(sync);
-      const ms = performance.now() - f.at;
+  /** A fence after the work queued so far; the GPU time of `mode`'s frame goes into `cost`. */
+  const fenced = (mode) =>
+    fenceAfter(gl, (ms) => {
       if (mode in cost) cost[mode] = cost[mode] ? 0.5 * (cost[mode] + ms) : ms; // not 'step'
-    };
-    setTimeout(poll, FENCE_POLL_MS);
-    return f;
-  }
+    });
 
   function changed() {
     version++;
@@ -411,11 +391,16 @@ export function createViews(
     const t = performance.now();
     const settled = t - lastChange >= REST_MS;
     let drew = true;
-    if (shown.version !== version) {
+    if (shown.mode === 'none') {
+      // The page's first frame: fast, the curve, markers and arms only (their render states
+      // are the ones prepare() made), at once (shown a frame later it came 100 ms later:
+      // bench/fluid.mjs); everything in the next, the full frame at rest.
+      draw('first', true);
+    } else if (shown.version !== version || shown.mode === 'first') {
       // A burst: the camera moves, or this change came soon after the previous one.
       const burst = moving || lastChange - prevChange < BURST_MS;
-      // The page's first frame at once: shown a frame later it came 100 ms later (bench/fluid.mjs).
-      draw(burst ? 'fast' : 'full', shown.mode === 'none');
+      const first = shown.mode === 'first';
+      draw(burst || first ? 'fast' : 'full', first);
     } else if (frameDirty) {
       if (comp.ready(version)) draw('composite');
       else if (fastCost() > SLOW_FRAME_MS) {
@@ -445,6 +430,7 @@ export function createViews(
   /** Draw both views by `mode`: a full frame into its targets, shown once the GPU is done with
    * it (update), unless `now` (the page's first frame, tools, snapshots: on the canvas at once). */
   function draw(mode, now = false) {
+    warm(); // made before the first frame, whenever that comes
     if (mode === 'fast') {
       // Adapt the resolution to the time between fast frames (what the renderer keeps up with).
       const t = performance.now();
@@ -459,14 +445,14 @@ export function createViews(
     const later = !now && mode === 'full';
     viewRects().forEach((g, i) => {
       if (mode === 'full') comp.full(i, MASKS[i], g, later);
-      else if (mode === 'fast') comp.fast(i, MASKS[i], g, scale);
+      else if (mode === 'fast' || mode === 'first')
+        comp.fast(i, MASKS[i], g, scale, mode === 'first' ? 'first' : 'full');
       else comp.composite(i, MASKS[i], g, multisample);
     });
     stats[mode]++;
     pending = later ? { mode, version, tag } : null;
     if (!later) show(mode);
-    // A deferred frame's fence holds the views; a fast frame's only measures (one at a time;
-    // composites, the playback path, are not polled).
+    // A deferred frame's fence holds the views; a fast frame's only measures (one at a time).
     if (later) fence = fenced(mode);
     else if (mode === 'fast' && (!probe || probe.done)) probe = fenced(mode);
   }
@@ -485,30 +471,47 @@ export function createViews(
     if (copy) viewRects().forEach((g, i) => comp.present(i, mode, g));
     shown = { version: v, mode };
     stats.shownTag = t;
+    canvas.style.visibility = ''; // see prepare
+    // What the next frames draw, made once a frame is on the screen (queued before, that
+    // frame's commit would wait for it): after the first, the rest of a fast frame; after the
+    // first complete one, full frames.
+    if (mode === 'first') setTimeout(() => comp.warmRest(MASKS));
+    else if (!complete) {
+      complete = true;
+      performance.mark('velocurve:first-complete');
+      setTimeout(() => comp.warmFull());
+    }
     if (mode === 'full') {
       // At rest: playback starts multisampled again.
-      multisample = true;
+      stats.multisample = multisample = true;
       lags = [];
-      stats.multisample = multisample;
       comp.warmPlayback(MASKS); // once, after the first full frame
     }
   }
 
-  /** Start compiling the first full frame's shaders (compositor.js compile): at once. */
-  function compile() {
-    comp.compile(MASKS);
+  /** Make the first frame's programs (compositor.js compile) and render states (compositor.js
+   * warm, which waits for the GPU process to link the programs): called once the scene has its
+   * objects, before the first scene arrives. The render states (~150 ms of SwiftShader) are made
+   * while the page is built and the first scene's answer drawn: the canvas stays hidden until
+   * its first frame, for in software compositing a commit with the canvas reads it back, and
+   * the main thread would wait for all the WebGL work queued before. The first frame leaves out
+   * the surfaces and arrows (0.15 s sooner on the screen, the complete frame as soon as before:
+   * bench/fluid.mjs, README). */
+  let warmed = false;
+  let complete = false; // a complete frame was shown
+  function prepare() {
+    comp.compile(MASKS, 'first');
+    warm();
   }
-
-  /** Make the first full frame's shaders and render states (compositor.js warm): waits for
-   * the GPU process to compile what compile() started. */
   function warm() {
+    if (warmed) return;
+    warmed = true;
     comp.warm(MASKS);
+    performance.mark('velocurve:warm');
   }
 
   /** Both views at full quality, now. */
-  function render() {
-    draw('full', true);
-  }
+  const render = () => draw('full', true);
 
   /** Both views side by side, each `scale` × the on-screen size of the first view, on clear
    * colour `background` (default: the page's): a new 2D canvas. The page's canvas is restored. */
@@ -573,8 +576,7 @@ export function createViews(
     set tag(t) {
       tag = t;
     },
-    compile,
-    warm,
+    prepare,
     stats,
     /** Draw both views now by one path ('full', 'fast', 'composite', 'composite-single'): for
      * tools comparing them. */

@@ -1,8 +1,9 @@
-// Warming up software WebGL (compositor.js warm, warmPlayback): SwiftShader turns a shader into
-// machine code when it is first drawn with a render state (a Vulkan pipeline), not when it is
-// linked, so a program's first draw costs tens of milliseconds of the GPU process. Drawing a
-// stand-in of each kind of object on one pixel before the real objects have vertices makes them
-// then.
+// Warming up software WebGL (compositor.js warm, warmRest, warmFull, warmPlayback): SwiftShader
+// turns a shader into machine code when it is first drawn with a render state (a Vulkan
+// pipeline), not when it is linked, so a program's first draw costs tens of milliseconds of the
+// GPU process (25–110 ms per kind of object here, a marker's instanced Lambert the most,
+// measured one kind at a time, each waited for). Drawing a stand-in of each kind of object on
+// one pixel before the real objects have vertices makes them then.
 import * as THREE from 'three';
 
 /** One object of each kind in `scene` (meshes, lines, points with one material, for which
@@ -40,4 +41,47 @@ export function standIn(o) {
   c.renderOrder = o.renderOrder;
   c.frustumCulled = false;
   return c;
+}
+
+/** A layer no object of the page uses: stand-ins are drawn on it one at a time. */
+const WARM_LAYER = 31;
+
+/** Draw a stand-in of each kind of object of `scene` for which `keep(o)` holds, each alone
+ * (the scene's lights must light every layer), into one of two targets of one pixel made by
+ * `makeTarget()` (in the formats of the frames to come: their render states are made, and the
+ * clears and multisample resolves cost nothing). `render(rt, layersMask)` draws the scene;
+ * `copy(rt, texture)` draws a texture into a target. Each kind goes into the other target than
+ * the one before and is flushed: that ends the render pass before it (ANGLE holds a flush back
+ * while one is open), so that SwiftShader makes each kind's machine code on its own threads
+ * while this thread sets up the next; the last is ended by a copy of it. `options.singlePass`:
+ * double-sided transparent materials drawn in one pass, as fast frames draw them. */
+export function warmKinds(renderer, scene, keep, { makeTarget, render, copy, singlePass = false }) {
+  const stand = objectKinds(scene, keep).map(standIn);
+  if (!stand.length) return;
+  const rts = [makeTarget(), makeTarget()];
+  const gl = renderer.getContext();
+  const glass = singlePass ? stand.filter((c) => c.material.transparent && !c.material.forceSinglePass) : [];
+  for (const c of glass) c.material.forceSinglePass = true;
+  try {
+    stand.forEach((c, k) => {
+      c.layers.set(WARM_LAYER);
+      scene.add(c);
+      try {
+        render(rts[k % 2], 1 << WARM_LAYER);
+      } finally {
+        scene.remove(c);
+      }
+      gl.flush();
+    });
+    copy(rts[stand.length % 2], rts[(stand.length - 1) % 2].texture);
+    renderer.setRenderTarget(null);
+    gl.flush();
+  } finally {
+    for (const c of glass) c.material.forceSinglePass = false;
+    for (const c of stand) {
+      c.geometry.dispose();
+      c.dispose?.();
+    }
+    for (const rt of rts) rt.dispose();
+  }
 }
