@@ -217,6 +217,39 @@ test('playback that passes over frames draws the moving objects without multisam
   assert.deepEqual(errors, []);
 });
 
+test('a scene of more frames per second than a display shows lags when its animation frames come slowly', async () => {
+  // 240 fps: playback passes over frames however fast the drawing; with every animation frame
+  // made to take 60 ms (over timeline.js SLOW_TICK_MS), the drawing lags as well.
+  await choosePreset(page, 'sphere-plane');
+  const before = await revision(page);
+  await page.locator('[data-tl=fps]').fill('240');
+  await page.locator('[data-tl=fps]').press('Enter');
+  await waitForRecompute(page, before);
+  await page.waitForFunction(
+    () => window.__velocurveRender.stats.cacheReady && window.__velocurveRender.stats.multisample,
+    null,
+    { timeout: 30000 },
+  );
+  await page.evaluate(() => {
+    window.__slow = true;
+    const f = () => {
+      if (!window.__slow) return;
+      const t = performance.now();
+      while (performance.now() - t < 60);
+      requestAnimationFrame(f);
+    };
+    requestAnimationFrame(f);
+  });
+  await page.getByRole('button', { name: 'Play', exact: true }).click();
+  await page.waitForFunction(() => window.__velocurveRender.stats.multisample === false, null, {
+    timeout: 15000,
+  });
+  await page.evaluate(() => (window.__slow = false));
+  if (await page.getByRole('button', { name: 'Pause', exact: true }).count())
+    await page.getByRole('button', { name: 'Pause', exact: true }).click();
+  assert.deepEqual(errors, []);
+});
+
 test('a frame one slow draw made late is shown late, not skipped; playback keeps real time', async () => {
   // 10 frames/s (100 ms apart) while every fourth animation frame is made to take 130 ms: such
   // a gap spans two frame boundaries 4 times in 10, though the frames come fast enough on

@@ -35,7 +35,7 @@
 import * as THREE from 'three';
 import { PEELS, QUAD_VERTEX, COPY, DEPTH_FILL, OVER } from './shaders.js';
 import { peelOf, peelUniforms, layeredOf, layerUniforms, withVariants } from './variants.js';
-import { warmKinds } from './warmup.js';
+import { warmKinds, warmOnCanvas } from './warmup.js';
 
 /** Layers (views.js sets the camera): 0 and the view's layer (1, 2) are static opaque objects;
  * these four per view layer (1 linear, 2 velocity) the rest. */
@@ -566,10 +566,8 @@ export function createCompositor(renderer, scene, camera) {
       drawQuad(overMat);
       renderer.autoClear = auto;
       rt.dispose();
-      const flat = target(1, 1);
-      renderInto(flat, allOf(allMasks, 'overlay'));
-      flat.dispose();
-      renderer.setRenderTarget(null);
+      const overlay = allOf(allMasks, 'overlay');
+      warmOnCanvas(renderer, scene, camera, (o) => (o.layers.mask & overlay) !== 0);
       // The kinds the start-up left out (warm): a later scene may draw them.
       warmPath((o) => o.userData.warmLater, 'full');
     }, 500);

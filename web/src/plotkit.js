@@ -20,11 +20,12 @@ export const PLOT_COLORS = {
  * over the canvas rather than pixels in it: moving them redraws nothing. (Copying each plot's
  * static layer back to its canvas on every frame of playback cost software-rendered Chromium a
  * large part of the frame: five canvases; README, Performance, "Fluid without a GPU".)
- * Painted in the next animation frame, after the 3D views' (redraw), and sized by a
- * ResizeObserver, whose first call comes with the page's first layout: sized and painted at
- * once, the page's six plots read their layout while the page was being built, a layout of
- * the whole page each, and 100–170 ms of the main thread went into them before the first 3D
- * frame (profile of the start-up, issue 15). */
+ * Sized by a ResizeObserver, whose first call comes with the page's first layout, and first
+ * painted then: sized and painted at once, the page's six plots read their layout while the
+ * page was being built, a layout of the whole page each, and 100–170 ms of the main thread went
+ * into them before the first 3D frame (profile of the start-up, issue 15). Later repaints are
+ * at once (a heavy scene's plots are painted in tasks of their own, plots.js; all in one
+ * animation frame, they made a long task of 60 ms). */
 export function createLayeredCanvas(canvas, draw) {
   // Drawn by the CPU (willReadFrequently asks Chromium for a canvas not rasterised on the GPU):
   // without a GPU, the GPU canvas is drawn by SwiftShader in the same process and thread as the
@@ -38,7 +39,6 @@ export function createLayeredCanvas(canvas, draw) {
   let h = 1;
   let dpr = 1;
   let sized = false; // by the ResizeObserver's first call
-  let queued = false; // a paint in the next animation frame
   let at = { x: 0, y: 0 }; // the canvas's offset in its host, read when its size or data change
   function resize() {
     dpr = Math.min(window.devicePixelRatio || 1, 2);
@@ -49,15 +49,10 @@ export function createLayeredCanvas(canvas, draw) {
     sized = true;
     paint();
   }
-  /** Repaint the canvas, then the cursors, in the next animation frame (call when the data
-   * changes; several calls before it paint once, with the data then). */
+  /** Repaint the canvas, then the cursors (call when the data changes); before the canvas is
+   * sized, its first sizing paints it. */
   function redraw() {
-    if (queued) return;
-    queued = true;
-    requestAnimationFrame(() => {
-      queued = false;
-      if (sized) paint();
-    });
+    if (sized) paint();
   }
   function paint() {
     at = { x: canvas.offsetLeft, y: canvas.offsetTop };

@@ -2,7 +2,8 @@
 // scene's fps and duration. Space plays/pauses and ← → step one frame when the focus is on the
 // page itself, the views or the frame slider; on any other control Space and Enter press that
 // control, as everywhere. tick(now) runs in the render loop and calls onFrame(n, lagging) only
-// when the frame changes (lagging: playback is more than a frame late, the drawing lags),
+// when the frame changes (lagging: the drawing lags — playback is more than a frame late, or for
+// a scene of more frames per second than a display shows, the animation frames come slowly),
 // onPause(n) when playback stops. Playback keeps real time; a frame due less than two frame
 // periods ago is still shown rather than passed over (CATCH_UP). fps and duration are sent as
 // typed (onTiming(key, text)); the core says what is wrong with a bad value, next to its input.
@@ -16,6 +17,10 @@ function playbackTarget(t) {
 
 /** How late (in frame periods) a frame may be shown during playback instead of passed over. */
 const CATCH_UP = 2;
+/** A scene of over 60 frames/s (× rate) passes over frames anyway: its drawing lags when the
+ * animation frames come further apart than this (1.5 × a 60 Hz display's; the 100,001-frame
+ * scene's multisampled playback frames came 40–110 ms apart, long tasks: bench/heavy.mjs). */
+const SLOW_TICK_MS = 25;
 
 export function createTimeline(root, { onFrame, onTiming, onPause = () => {} }) {
   const el = (name) => root.querySelector(`[data-tl=${name}]`);
@@ -124,14 +129,17 @@ export function createTimeline(root, { onFrame, onTiming, onPause = () => {} }) 
     const due = Math.floor(clock * fps + 1e-9);
     if (due === frame) return;
     // Frames passed over although the display could show each one (a scene rate within
-    // 60/s): the drawing lags (views.js then draws playback frames cheaper).
-    const lagging = due > frame + 1 && fps * parseFloat(rate.value) <= 60;
+    // 60/s), or slow animation frames where it cannot: the drawing lags (views.js then draws
+    // playback frames cheaper).
+    const fast = fps * parseFloat(rate.value) > 60;
+    const behind = due > frame + 1 && !fast;
+    const lagging = behind || (fast && dt * 1000 > SLOW_TICK_MS);
     // A frame due less than CATCH_UP frame periods ago is still shown rather than passed over,
     // as a video player does: one slow draw then delays frames instead of dropping one (on
     // software WebGL a 24 fps scene's draws take two to four display refreshes, and a draw of
     // three, 50 ms, spans two frame boundaries one time in five). Playback lags real time by at
     // most that; a drawing too slow on average still skips frames to keep it.
-    let f = lagging && clock * fps - (frame + 1) < CATCH_UP ? frame + 1 : due;
+    let f = behind && clock * fps - (frame + 1) < CATCH_UP ? frame + 1 : due;
     if (f > count - 1) {
       if (loop.checked && count > 1) {
         const loops = Math.floor(f / count);

@@ -85,3 +85,39 @@ export function warmKinds(renderer, scene, keep, { makeTarget, render, copy, sin
     for (const rt of rts) rt.dispose();
   }
 }
+
+const _v = new THREE.Vector3();
+const _q = new THREE.Quaternion();
+
+/** Draw a stand-in of each kind of object of `scene` for which `keep(o)` holds onto the canvas,
+ * behind `camera` (clipped: no pixel changes): the canvas's formats are not a target's, and
+ * what is drawn straight onto it (playback's arrows, compositor.js composite) has render states
+ * of its own, made at the first playback frame otherwise (20–60 ms more than the next). */
+export function warmOnCanvas(renderer, scene, camera, keep) {
+  const stand = objectKinds(scene, keep).map(standIn);
+  if (!stand.length) return;
+  camera.updateMatrixWorld();
+  const behind = _v.set(0, 0, 10).applyQuaternion(camera.getWorldQuaternion(_q));
+  behind.add(camera.getWorldPosition(new THREE.Vector3()));
+  const mask = camera.layers.mask;
+  const auto = renderer.autoClear;
+  for (const c of stand) {
+    c.position.copy(behind);
+    c.layers.set(WARM_LAYER);
+    scene.add(c);
+  }
+  try {
+    renderer.setRenderTarget(null);
+    renderer.autoClear = false;
+    camera.layers.mask = 1 << WARM_LAYER;
+    renderer.render(scene, camera);
+  } finally {
+    camera.layers.mask = mask;
+    renderer.autoClear = auto;
+    for (const c of stand) {
+      scene.remove(c);
+      c.geometry.dispose();
+      c.dispose?.();
+    }
+  }
+}
