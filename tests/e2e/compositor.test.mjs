@@ -6,10 +6,10 @@
 // more than 8 of 255 with the layers left out, against 0.3–0.8 % from the edges' antialiasing).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { useBrowser, choosePreset } from './harness.mjs';
+import { useBrowser, choosePreset, untilShown } from './harness.mjs';
 
-let page, errors;
-useBrowser((s) => ({ page, errors } = s), { open: true });
+let page, errors, browser, server;
+useBrowser((s) => ({ page, errors, browser, server } = s), { open: true });
 
 /** Draw frames p and f by `mode` after a full render of p − 1 (as playback does) and compare the
  * result with the full render of `f`: `over`, the share of pixels whose largest channel
@@ -90,3 +90,43 @@ for (const preset of ['sphere-plane', 'torus-plane', 'viviani']) {
     assert.deepEqual(errors, []);
   });
 }
+
+test("the cache's last step draws playback frames offscreen: the canvas keeps its full frame", async () => {
+  // compositor.js prime: the page's first playback frames, multisampled and not, drawn into
+  // targets once, while the canvas goes on showing the full frame at rest.
+  const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
+  const p = await context.newPage();
+  const errs = [];
+  p.on('pageerror', (e) => errs.push(String(e)));
+  await p.goto(server.url);
+  await p.waitForSelector('body[data-ready="true"]');
+  await untilShown(p);
+  const read = () =>
+    p.evaluate(() => {
+      const gl = document.getElementById('gl');
+      const c = document.createElement('canvas');
+      [c.width, c.height] = [gl.width, gl.height];
+      const ctx = c.getContext('2d');
+      ctx.drawImage(gl, 0, 0);
+      const s = window.__velocurveRender.stats;
+      return {
+        pixels: Array.from(ctx.getImageData(0, 0, c.width, c.height).data),
+        ...{ full: s.full, composite: s.composite, cacheReady: s.cacheReady, primed: s.primed },
+      };
+    });
+  // At rest on the full frame, before the cache is built (a second after the last change).
+  await p.waitForFunction(() => window.__velocurveRender.stats.full > 0);
+  const before = await read();
+  assert.equal(before.cacheReady, false, 'read before the cache was built');
+  assert.equal(before.primed, false);
+  await p.waitForFunction(() => window.__velocurveRender.stats.cacheReady, null, { timeout: 60000 });
+  await p.waitForTimeout(300);
+  const after = await read();
+  assert.equal(after.primed, true, 'the playback frames were drawn');
+  assert.equal(after.composite, 0, 'none onto the canvas');
+  assert.equal(after.full, before.full, 'no full frame drawn again');
+  const off = after.pixels.filter((v, i) => v !== before.pixels[i]).length;
+  assert.equal(off, 0, `${off} channel values of the canvas changed`);
+  assert.deepEqual(errs, []);
+  await context.close();
+});

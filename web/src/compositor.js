@@ -36,6 +36,7 @@ import * as THREE from 'three';
 import { PEELS, QUAD_VERTEX, COPY, DEPTH_FILL, OVER } from './shaders.js';
 import { peelOf, peelUniforms, layeredOf, layerUniforms, withVariants } from './variants.js';
 import { warmKinds, warmOnCanvas } from './warmup.js';
+import { screenBox, union } from './screenBox.js';
 
 /** Layers (views.js sets the camera): 0 and the view's layer (1, 2) are static opaque objects;
  * these four per view layer (1 linear, 2 velocity) the rest. */
@@ -302,6 +303,7 @@ export function createCompositor(renderer, scene, camera) {
         });
       }
     });
+    out.push(() => prime(allMasks));
     return out;
   }
 
@@ -321,77 +323,47 @@ export function createCompositor(renderer, scene, camera) {
 
   const ready = (version) => cache.version === version && cache.steps === null;
 
-  // The screen box of the moving objects of one view: their geometries' bounding boxes, placed
-  // and projected (the whole view when a box reaches the camera's near plane).
-  const _test = new THREE.Layers();
-  const _box = new THREE.Box3();
-  const _p = new THREE.Vector3();
-  /** [x0, y0, x1, y1] in the view's device pixels (GL origin), or null for none. */
-  function movingBox(layersMask, w, h) {
-    _test.mask = layersMask;
-    let box = null;
-    scene.traverseVisible((o) => {
-      if (!o.geometry || !o.layers.test(_test)) return;
-      const g = o.geometry;
-      // A line's points change in place (the arm's miss line): measured each time.
-      if (!g.boundingBox || o.isLine) g.computeBoundingBox();
-      _box.copy(g.boundingBox);
-      if (_box.isEmpty()) return;
-      let [x0, y0, x1, y1] = [Infinity, Infinity, -Infinity, -Infinity];
-      for (let c = 0; c < 8; c++) {
-        _p.set(
-          c & 1 ? _box.max.x : _box.min.x,
-          c & 2 ? _box.max.y : _box.min.y,
-          c & 4 ? _box.max.z : _box.min.z,
-        );
-        _p.applyMatrix4(o.matrixWorld).applyMatrix4(camera.matrixWorldInverse);
-        if (-_p.z <= camera.near) {
-          [x0, y0, x1, y1] = [0, 0, w, h];
-          break;
-        }
-        _p.applyMatrix4(camera.projectionMatrix);
-        const x = ((_p.x + 1) / 2) * w;
-        const y = ((_p.y + 1) / 2) * h;
-        x0 = Math.min(x0, x - 2);
-        y0 = Math.min(y0, y - 2);
-        x1 = Math.max(x1, x + 2);
-        y1 = Math.max(y1, y + 2);
-      }
-      if (!box) box = [x0, y0, x1, y1];
-      else box = [Math.min(box[0], x0), Math.min(box[1], y0), Math.max(box[2], x1), Math.max(box[3], y1)];
-    });
-    if (!box) return null;
-    const b = [Math.floor(box[0]), Math.floor(box[1]), Math.ceil(box[2]), Math.ceil(box[3])];
-    b[0] = Math.max(0, b[0]);
-    b[1] = Math.max(0, b[1]);
-    b[2] = Math.min(w, b[2]);
-    b[3] = Math.min(h, b[3]);
-    return b[2] > b[0] && b[3] > b[1] ? b : null;
-  }
-  const union = (a, b) =>
-    !a
-      ? b
-      : !b
-        ? a
-        : [Math.min(a[0], b[0]), Math.min(a[1], b[1]), Math.max(a[2], b[2]), Math.max(a[3], b[3])];
-
   /** Playback frame of view i: moving objects over the cached static layer. Only the box of the
    * moving objects now and at the previous composite is drawn (the canvas keeps its drawing
    * buffer); after another path drew the view, all of it. The moving objects are multisampled
    * unless `multisample` is false (views.js: while playback cannot keep up). */
-  function composite(i, m, r, multisample = true) {
+  function composite(i, m, r, multisample = true, dst = null) {
     // The world matrices once for the frame (the boxes below and the two scene renders).
     scene.updateMatrixWorld();
     camera.matrixWorldInverse.copy(camera.matrixWorld).invert();
     scene.matrixWorldAutoUpdate = false;
     try {
-      compositeView(i, m, r, multisample);
+      compositeView(i, m, r, multisample, dst);
     } finally {
       scene.matrixWorldAutoUpdate = true;
     }
   }
 
+  /** Playback's frames, multisampled and not, drawn once into targets of the views' sizes (in
+   * the canvas's formats) instead of the canvas: the page's first playback frame cost
+   * SwiftShader 40–75 ms more than the next (a first use; afterwards a new scene's first
+   * playback frame costs what the next ones do), and on the canvas its commit waited for it.
+   * Called once, as the cache's last build step (fenced). */
+  let primed = false;
+  function prime(allMasks) {
+    if (primed) return;
+    primed = true;
+    const pr = renderer.getPixelRatio();
+    allMasks.forEach((m, i) => {
+      const v = views[i];
+      const P = target(v.w, v.h);
+      for (const multisample of [true, false]) {
+        delete v.prevBox; // all of the view
+        composite(i, m, { x: 0, y: 0, w: v.w / pr, h: v.h / pr }, multisample, P);
+      }
+      delete v.prevBox; // the first frame on the canvas draws all of it too
+      renderer.setRenderTarget(null);
+      P.dispose();
+    });
+  }
+
   /** The objects of `layersMask` with a material (the fill quad aside). */
+  const _test = new THREE.Layers();
   function objectsOf(layersMask) {
     const out = [];
     _test.mask = layersMask;
@@ -420,10 +392,10 @@ export function createCompositor(renderer, scene, camera) {
   }
 
   const _origin = new THREE.Vector2();
-  function compositeView(i, m, r, multisample) {
+  function compositeView(i, m, r, multisample, dst) {
     const v = views[i];
-    const mBox = movingBox(m.moving, v.w, v.h);
-    const all = union(mBox, movingBox(m.overlay, v.w, v.h));
+    const mBox = screenBox(scene, camera, m.moving, v.w, v.h);
+    const all = union(mBox, screenBox(scene, camera, m.overlay, v.w, v.h));
     const damage = v.prevBox === undefined ? [0, 0, v.w, v.h] : union(all, v.prevBox);
     v.prevBox = all;
     if (!damage) return;
@@ -443,7 +415,7 @@ export function createCompositor(renderer, scene, camera) {
       renderer.setClearColor(clearHex, 1);
       renderMoving(v, m, _origin.set(0, 0));
     }
-    renderer.setRenderTarget(null);
+    renderer.setRenderTarget(dst);
     renderer.setViewport(r.x, r.y, r.w, r.h);
     scissor(damage);
     copyMat.uniforms.tSrc.value = v.A.texture;
@@ -587,6 +559,10 @@ export function createCompositor(renderer, scene, camera) {
     buildStep,
     ready,
     dispose,
+    /** Whether prime drew playback's frames (tests). */
+    get primed() {
+      return primed;
+    },
     invalidate() {
       cache.version = -1;
       cache.steps = null;

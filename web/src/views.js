@@ -97,6 +97,9 @@ export function createViews(
     get cacheReady() {
       return comp.ready(version);
     },
+    get primed() {
+      return comp.primed; // compositor.js prime
+    },
     get shownCurrent() {
       // Not while a full frame is in flight, nor on the first frame (without the surfaces).
       return shown.version === version && shown.mode !== 'first' && !pending;
