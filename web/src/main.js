@@ -283,6 +283,7 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
     const s = b.scene;
     const revision = session.revision; // this bundle's (session.js counts before drawing)
     let start;
+    let framing = null;
     return [
       () => drawGeometry(b),
       ...markerStages(b),
@@ -321,10 +322,12 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
         gui.controllersRecursive().forEach((c) => c.updateDisplay());
       },
       () => {
+        // The points to frame, then the fit: two stages (19 and 30–64 ms, 100,001 frames).
         const boundsKey = String(Array.from(b.bounds));
-        if (reframe || boundsKey !== lastBounds) frameCamera(b);
+        framing = reframe || boundsKey !== lastBounds ? framingPoints(b) : null;
         lastBounds = boundsKey;
       },
+      () => framing && frameCamera(b, framing),
       () => {
         // The stages after the first changed the static scene too (markers, arms, points): a
         // static layer cached in between (views.js, after a second without change) is stale.
@@ -377,8 +380,8 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
   }
 
   /** Fit the camera to what matters: the curve inside the bounds, the samples, the arm. */
-  function frameCamera(b) {
-    if (!views.fitPoints(framingPoints(b))) {
+  function frameCamera(b, points = framingPoints(b)) {
+    if (!views.fitPoints(points)) {
       const [x0, y0, z0, x1, y1, z1] = b.bounds;
       views.frame([
         [x0, y0, z0],
