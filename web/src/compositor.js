@@ -341,7 +341,7 @@ export function createCompositor(renderer, scene, camera) {
 
   /** Playback's frames, multisampled and not, drawn once into targets of the views' sizes (in
    * the canvas's formats) instead of the canvas: the page's first playback frame cost
-   * SwiftShader 40–75 ms more than the next (a first use; afterwards a new scene's first
+   * SwiftShader 35–75 ms more than the next (a first use; afterwards a new scene's first
    * playback frame costs what the next ones do), and on the canvas its commit waited for it.
    * Called once, as the cache's last build step (fenced). */
   let primed = false;

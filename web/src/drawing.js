@@ -104,12 +104,17 @@ export function markerStagesOf(b, objects, violationMask, size) {
     if (a) for (let i = 0; i < v.length; i++) v[i] |= a[i];
     return v;
   };
+  // The radius and the red samples, then the markers, per sequence: four stages (a
+  // 100,001-frame scene's markers of one sequence with them took 22–34 ms in one).
+  const masks = [];
   return [
     () => {
       r = markerRadius(b, size());
-      objects.setMarkers('linear', b.linear.positions, r, red(b.linear.arm, 1));
+      masks[0] = red(b.linear.arm, 1);
     },
-    () => objects.setMarkers('velocity', b.arc ?? b.velocity.positions, r, red(b.velocity.arm, 0)),
+    () => objects.setMarkers('linear', b.linear.positions, r, masks[0]),
+    () => (masks[1] = red(b.velocity.arm, 0)),
+    () => objects.setMarkers('velocity', b.arc ?? b.velocity.positions, r, masks[1]),
     () => objects.setGhosts(b.exact, r * 1.25),
   ];
 }

@@ -300,8 +300,8 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
         overlay.setFrames(b.linear.frames, b.velocity.frames, b.radius);
       },
       ...plots.dataStages(b),
+      () => limits.setData(b, b.scene), // 27 ms with the next, for 100,001 frames
       () => {
-        limits.setData(b, b.scene);
         editor.setProfile(s.speed, s.duration);
         editor.setCurve(b.speed, s.duration);
         panel.showErrors(b.methodLabel ?? b.method, b.errors);
