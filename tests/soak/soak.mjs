@@ -7,9 +7,10 @@
 //   busy      body[data-busy] is "false" again within 30 s of every action (the worker answers
 //             every request or the page reports an error)
 //   memory    JS heap (CDP Runtime.getHeapUsage after a forced GC) and the worker's wasm memory
-//             grow by no more than 20 % over their largest value in the warm-up (the first
-//             minute, or the first third of a shorter run, which starts with the heaviest scene
-//             the actions can make: 100,000 frames of a Taylor method, three sequences)
+//             grow by no more than 20 % and GROWTH_FLOOR (2 MiB) over their largest value in
+//             the warm-up (the first minute, or the first third of a shorter run, which starts
+//             with the heaviest scene the actions can make: 100,000 frames of a Taylor method,
+//             three sequences)
 //   reload    after every reload the page shows the scene and the draft it showed before, the
 //             field errors, the frame and the camera, and every field the driver typed into
 //             (since the last whole scene) shows what it typed; a hostile link changes nothing
@@ -37,6 +38,10 @@ let TRACE = false;
 let DETAIL = false; // --detail: what a long task did (devtools.timeline events inside it)
 export const BUSY_MS = 30_000;
 export const GROWTH = 0.2;
+/** Growth below this many bytes is not a leak: a page that just reloaded holds up to ~1.5 MiB
+ * more than the warm-up's steady heap of 5–6 MiB (seed 1 on 8a7cb31: 7.4 against 6.0 MiB once,
+ * the replay then clean twice); a leak passes it within a long run. */
+export const GROWTH_FLOOR = 2 * 2 ** 20;
 const MEMORY_EVERY_MS = 10_000;
 
 // ---- options ------------------------------------------------------------------------------
@@ -317,10 +322,10 @@ async function run(
       if (inWarmup) f.start = Math.max(f.start, v);
       else {
         f.max = Math.max(f.max, v);
-        if (f.start && v > (1 + GROWTH) * f.start)
+        if (f.start && v > (1 + GROWTH) * f.start && v - f.start > GROWTH_FLOOR)
           fail(
             'memory',
-            `${k} ${(v / 2 ** 20).toFixed(1)} MiB, more than ${GROWTH * 100} % over the warm-up's ${(f.start / 2 ** 20).toFixed(1)} MiB`,
+            `${k} ${(v / 2 ** 20).toFixed(1)} MiB, more than ${GROWTH * 100} % and ${GROWTH_FLOOR / 2 ** 20} MiB over the warm-up's ${(f.start / 2 ** 20).toFixed(1)} MiB`,
           );
       }
     }
