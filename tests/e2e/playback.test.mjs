@@ -182,27 +182,24 @@ test('while playing the math panel lags at most a quarter second; paused, it sho
   assert.deepEqual(errors, []);
 });
 
-test('playback that passes over frames draws the moving objects without multisampling until at rest', async () => {
-  // A 24 fps scene (a test before may have left another rate), at rest (the full frame drawn
-  // after a playback the tests before may have left lagging).
-  await choosePreset(page, 'sphere-plane');
-  assert.equal((await pageState(page)).scene.fps, 24);
+/** From rest (the cache built, multisampled), play with every animation frame made to take `ms`
+ * until the views draw playback frames without multisampling; then pause. */
+async function playLagging(ms) {
   await page.waitForFunction(
     () => window.__velocurveRender.stats.cacheReady && window.__velocurveRender.stats.multisample,
     null,
     { timeout: 30000 },
   );
-  // Every animation frame made to take 120 ms: the 24 fps scene then passes over frames.
-  await page.evaluate(() => {
+  await page.evaluate((ms) => {
     window.__slow = true;
     const f = () => {
       if (!window.__slow) return;
       const t = performance.now();
-      while (performance.now() - t < 120);
+      while (performance.now() - t < ms);
       requestAnimationFrame(f);
     };
     requestAnimationFrame(f);
-  });
+  }, ms);
   await page.getByRole('button', { name: 'Play', exact: true }).click();
   await page.waitForFunction(() => window.__velocurveRender.stats.multisample === false, null, {
     timeout: 15000,
@@ -210,6 +207,15 @@ test('playback that passes over frames draws the moving objects without multisam
   await page.evaluate(() => (window.__slow = false));
   if (await page.getByRole('button', { name: 'Pause', exact: true }).count())
     await page.getByRole('button', { name: 'Pause', exact: true }).click();
+}
+
+test('playback that passes over frames draws the moving objects without multisampling until at rest', async () => {
+  // A 24 fps scene (a test before may have left another rate), at rest (the full frame drawn
+  // after a playback the tests before may have left lagging).
+  await choosePreset(page, 'sphere-plane');
+  assert.equal((await pageState(page)).scene.fps, 24);
+  // Every animation frame made to take 120 ms: the 24 fps scene then passes over frames.
+  await playLagging(120);
   // At rest the full frame is drawn, and the next playback starts multisampled.
   await page.waitForFunction(() => window.__velocurveRender.stats.multisample === true, null, {
     timeout: 15000,
@@ -225,28 +231,7 @@ test('a scene of more frames per second than a display shows lags when its anima
   await page.locator('[data-tl=fps]').fill('240');
   await page.locator('[data-tl=fps]').press('Enter');
   await waitForRecompute(page, before);
-  await page.waitForFunction(
-    () => window.__velocurveRender.stats.cacheReady && window.__velocurveRender.stats.multisample,
-    null,
-    { timeout: 30000 },
-  );
-  await page.evaluate(() => {
-    window.__slow = true;
-    const f = () => {
-      if (!window.__slow) return;
-      const t = performance.now();
-      while (performance.now() - t < 60);
-      requestAnimationFrame(f);
-    };
-    requestAnimationFrame(f);
-  });
-  await page.getByRole('button', { name: 'Play', exact: true }).click();
-  await page.waitForFunction(() => window.__velocurveRender.stats.multisample === false, null, {
-    timeout: 15000,
-  });
-  await page.evaluate(() => (window.__slow = false));
-  if (await page.getByRole('button', { name: 'Pause', exact: true }).count())
-    await page.getByRole('button', { name: 'Pause', exact: true }).click();
+  await playLagging(60);
   assert.deepEqual(errors, []);
 });
 
