@@ -1,7 +1,9 @@
 // The heaviest scene the file format accepts (fps 1000 × 100 s: 100,001 frames per sequence),
 // imported into the built page in headless Chromium (SwiftShader) at 1400×850: long tasks while
 // it computes and plays, how fast Play answers, whether playback keeps real time, memory.
-//   node bench/heavy.mjs [--dist DIR] [--method exact|taylor] [--gl fallback|forced]
+//   node bench/heavy.mjs [--dist DIR] [--method exact|taylor] [--gl fallback|forced] [--slowdown R]
+// --slowdown: the page's main thread R times slower (DevTools CPU throttling; the GPU process,
+// where SwiftShader runs, is not): a slower machine's long tasks, reproducibly.
 // --gl: the browser configuration (harness.mjs GL_CONFIGS; bench/fluid.mjs): Chromium's own
 // without a GPU by default.
 import fs from 'node:fs';
@@ -44,6 +46,7 @@ export async function measureHeavy({
   duration = 100,
   profile = false,
   gl = 'fallback',
+  slowdown = 1,
 } = {}) {
   const server = await startServer({ dir: dist });
   const browser = await launch({ gl });
@@ -68,6 +71,10 @@ export async function measureHeavy({
         });
     }).observe({ type: 'event', buffered: true, durationThreshold: 16 });
   });
+  if (slowdown !== 1) {
+    const throttle = await page.context().newCDPSession(page);
+    await throttle.send('Emulation.setCPUThrottlingRate', { rate: slowdown });
+  }
   await page.goto(server.url);
   await page.waitForSelector('body[data-ready="true"]', { timeout: 60000 });
   await page.waitForTimeout(1500);
@@ -140,6 +147,7 @@ export async function measureHeavy({
     scene: `sphere-plane, fps ${fps} × ${duration} s, method ${method}`,
     viewport: '1400×850',
     gl,
+    slowdown,
     count,
     computeMs,
     ...r,
@@ -175,6 +183,7 @@ if (import.meta.url === `file://${process.argv[1]}`) {
     method: option('--method', 'exact'),
     profile: argv.includes('--profile'),
     gl: option('--gl', 'fallback'),
+    slowdown: Number(option('--slowdown', 1)),
   });
   console.log(JSON.stringify(r, null, 1));
 }

@@ -11,13 +11,16 @@ import { useBrowser, choosePreset, untilShown } from './harness.mjs';
 let page, errors, browser, server;
 useBrowser((s) => ({ page, errors, browser, server } = s), { open: true });
 
-/** Draw frames p and f by `mode` after a full render of p − 1 (as playback does) and compare the
- * result with the full render of `f`: `over`, the share of pixels whose largest channel
- * difference exceeds 8 of 255; `moved`, the share that differ clearly between frames p and f;
- * `left`, the share of those that are off (p's objects left over, f's not drawn). */
-function compare(p, f, mode) {
+/** Draw frames p and f by `mode` after a full render of q (p − 1, as playback does; or a frame
+ * far from both, as after a jump) and compare the result with the full render of `f`: `over`,
+ * the share of pixels whose largest channel difference exceeds 8 of 255; `moved`, the share
+ * that differ clearly between frames p and f; `left`, the share of those that are off (p's
+ * objects left over, f's not drawn); `overP`, `over` of frame p against its full render. Frame
+ * p is drawn by `mode` once before q too: a frame drawn later (views.js drawLater) then changes
+ * only p's box of the target it draws into, and the canvas, showing q, must get all of it. */
+function compare(p, f, mode, q = p - 1) {
   return page.evaluate(
-    ([p, f, mode]) => {
+    ([p, f, mode, q]) => {
       const R = window.__velocurveRender;
       const gl = document.getElementById('gl');
       const read = () => {
@@ -34,10 +37,13 @@ function compare(p, f, mode) {
       const full = read();
       // Two playback frames after a full one: the second redraws only where the moving objects
       // are and were at the first (what it leaves of the first shows).
-      R.setFrame(p - 1);
-      R.drawAs('full');
       R.setFrame(p);
       if (!R.drawAs(mode)) return { error: `could not draw by ${mode}` };
+      R.setFrame(q);
+      R.drawAs('full');
+      R.setFrame(p);
+      R.drawAs(mode);
+      const shownP = read();
       R.setFrame(f);
       R.drawAs(mode);
       const shown = read();
@@ -47,9 +53,11 @@ function compare(p, f, mode) {
       const atP = read();
       const off = (x, y, i) => Math.max(...[0, 1, 2].map((k) => Math.abs(x[i + k] - y[i + k])));
       let over = 0;
+      let overP = 0;
       let moved = 0;
       let left = 0;
       for (let i = 0; i < full.length; i += 4) {
+        if (off(atP, shownP, i) > 8) overP++;
         const wrong = off(full, shown, i) > 8;
         if (wrong) over++;
         // Where frame p differs from f, clearly: the moving objects were or are there.
@@ -59,9 +67,15 @@ function compare(p, f, mode) {
         }
       }
       const n = full.length / 4;
-      return { over: (100 * over) / n, moved: (100 * moved) / n, left: (100 * left) / Math.max(moved, 1) };
+      const share = (k) => (100 * k) / n;
+      return {
+        over: share(over),
+        overP: share(overP),
+        moved: share(moved),
+        left: (100 * left) / Math.max(moved, 1),
+      };
     },
-    [p, f, mode],
+    [p, f, mode, q],
   );
 }
 
@@ -72,19 +86,38 @@ for (const preset of ['sphere-plane', 'torus-plane', 'viviani']) {
     const count = await page.evaluate(() => window.__velocurve.state.count);
     // A frame after the next one (as playback shows them), and one a third of the motion on:
     // there, what the first frame drew must be gone (seen left over without the previous
-    // frame's box redrawn: 20–53 % of the moved pixels off, against 7–9 % at the edges).
+    // frame's box redrawn: 20–53 % of the moved pixels off, against 7–9 % at the edges), and
+    // what the full frame before showed, a third further on.
     const f = Math.floor(count / 3);
     for (const [p, far] of [
       [f - 2, false],
       [f - Math.floor(count / 3) + 1, true],
     ]) {
-      for (const mode of ['composite', 'composite-single']) {
-        const r = await compare(p, f, mode);
+      const direct = {};
+      for (const mode of ['composite', 'composite-single', 'composite-later', 'composite-later-single']) {
+        const r = await compare(p, f, mode, far ? f + Math.floor(count / 3) : p - 1);
         assert.equal(r.error, undefined, r.error);
         const what = `${mode}, frames ${p} → ${f}`;
         assert.ok(r.moved > 0.5, `${what}: the arms moved (${r.moved.toFixed(2)} % of the pixels)`);
         assert.ok(r.over < 1.5, `${what}: ${r.over.toFixed(2)} % of the pixels off by more than 8`);
+        assert.ok(
+          r.overP < 1.5,
+          `${what}: frame ${p}: ${r.overP.toFixed(2)} % of the pixels off by more than 8`,
+        );
         if (far) assert.ok(r.left < 14, `${what}: ${r.left.toFixed(1)} % of the moved pixels off`);
+        // Drawn later (into a target, copied to the canvas): the same pixels as drawn directly
+        // (seen 0.29 → 1.80 % off with the first copy after the full frame only p's box).
+        const same = direct[mode.replace('-later', '')];
+        if (same) {
+          assert.ok(
+            Math.abs(r.over - same.over) < 0.05,
+            `${what}: ${r.over} % off, drawn directly ${same.over}`,
+          );
+          assert.ok(
+            Math.abs(r.overP - same.overP) < 0.05,
+            `${what}: frame ${p}: ${r.overP} % off, directly ${same.overP}`,
+          );
+        } else direct[mode] = r;
       }
     }
     assert.deepEqual(errors, []);
@@ -114,8 +147,11 @@ test("the cache's last step draws playback frames offscreen: the canvas keeps it
         ...{ full: s.full, composite: s.composite, cacheReady: s.cacheReady, primed: s.primed },
       };
     });
-  // At rest on the full frame, before the cache is built (a second after the last change).
-  await p.waitForFunction(() => window.__velocurveRender.stats.full > 0);
+  // At rest on the full frame, before the cache is built (a second after the last change). Not
+  // as soon as a full frame is drawn: into its targets, it is shown an animation frame later
+  // (views.js; read before that, this test saw the fast frame before it); the cache's first
+  // build step comes after it is shown.
+  await p.waitForFunction(() => window.__velocurveRender.stats.cacheSteps > 0);
   const before = await read();
   assert.equal(before.cacheReady, false, 'read before the cache was built');
   assert.equal(before.primed, false);

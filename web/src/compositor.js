@@ -137,7 +137,7 @@ export function createCompositor(renderer, scene, camera) {
 
   function dispose() {
     for (const v of views)
-      for (const rt of [v.full, v.fast, v.A, v.B, v.M, ...v.L]) {
+      for (const rt of [v.full, v.fast, v.A, v.B, v.M, v.P, ...v.L]) {
         rt?.depthTexture?.dispose();
         rt?.dispose();
       }
@@ -159,6 +159,7 @@ export function createCompositor(renderer, scene, camera) {
       A: null,
       B: null,
       M: null,
+      P: null, // playback frames drawn later (compositeLater)
       L: [],
     }));
   }
@@ -198,14 +199,33 @@ export function createCompositor(renderer, scene, camera) {
   function full(i, m, r, later = false) {
     const v = views[i];
     delete v.prevBox;
+    v.synced = false;
     const rt = rtOf(v, 'full', { samples: 4 });
     renderInto(rt, m.full);
     if (!later) toCanvas(rt, r);
   }
 
-  /** Show view i's last frame drawn `later` by full() (`mode` 'full') in its rect `r`. */
+  /** Show view i's last frame drawn `later` in its rect `r`: by full() (`mode` 'full') or by
+   * compositeLater() ('composite': only the box it changed, if the canvas showed P before). */
   function present(i, mode, r) {
-    if (views[i][mode]) toCanvas(views[i][mode], r);
+    const v = views[i];
+    if (mode !== 'composite') {
+      if (v[mode]) toCanvas(v[mode], r);
+      return;
+    }
+    if (!v.P) return;
+    const d = v.synced ? v.later.damage : [0, 0, v.w, v.h];
+    if (d) {
+      const pr = renderer.getPixelRatio();
+      renderer.setRenderTarget(null);
+      renderer.setViewport(r.x, r.y, r.w, r.h);
+      renderer.setScissor(r.x + d[0] / pr, r.y + d[1] / pr, (d[2] - d[0]) / pr, (d[3] - d[1]) / pr);
+      copyMat.uniforms.tSrc.value = v.P.texture;
+      drawQuad(copyMat);
+    }
+    v.later.damage = null;
+    v.synced = true; // the canvas shows P
+    v.prevBox = v.later.prevBox;
   }
 
   /** The whole of view i (its `key` masks: 'first', the page's first frame, leaves out the
@@ -213,6 +233,7 @@ export function createCompositor(renderer, scene, camera) {
   function fast(i, m, r, scale, key = 'full') {
     const v = views[i];
     delete v.prevBox;
+    v.synced = false;
     const w = Math.max(1, Math.round(v.w * scale));
     const h = Math.max(1, Math.round(v.h * scale));
     const rt = rtOf(v, 'fast', { linear: true }, w, h);
@@ -326,17 +347,44 @@ export function createCompositor(renderer, scene, camera) {
   /** Playback frame of view i: moving objects over the cached static layer. Only the box of the
    * moving objects now and at the previous composite is drawn (the canvas keeps its drawing
    * buffer); after another path drew the view, all of it. The moving objects are multisampled
-   * unless `multisample` is false (views.js: while playback cannot keep up). */
-  function composite(i, m, r, multisample = true, dst = null) {
+   * unless `multisample` is false (views.js: while playback cannot keep up). `dst`: drawn into
+   * that target instead of the canvas (`r` then in its pixels: three.js scales a target's
+   * viewport and scissor by 1, the canvas's by the pixel ratio), the moving objects' boxes kept
+   * in `boxes`. Returns the box drawn (device pixels of the view, null for none). */
+  function composite(i, m, r, multisample = true, dst = null, boxes = views[i]) {
     // The world matrices once for the frame (the boxes below and the two scene renders).
     scene.updateMatrixWorld();
     camera.matrixWorldInverse.copy(camera.matrixWorld).invert();
     scene.matrixWorldAutoUpdate = false;
     try {
-      compositeView(i, m, r, multisample, dst);
+      return compositeView(i, m, r, multisample, dst, boxes);
     } finally {
       scene.matrixWorldAutoUpdate = true;
     }
+  }
+
+  /** View v's target P (compositeLater), scissored as the canvas is (setScissor's boxes). */
+  function targetP(v) {
+    const P = rtOf(v, 'P', {});
+    P.scissorTest = true;
+    return P;
+  }
+
+  /** A playback frame of view i drawn into the view's target P instead of the canvas, for
+   * present(i, 'composite') to copy to it later (views.js: after the GPU is done with it). In
+   * software compositing the commit of a frame that drew into the canvas waits for the GPU to
+   * finish all it was given: the 100,001-frame scene's composite (~16 ms of SwiftShader) made
+   * its playback frames tasks of 35–67 ms on a main thread 1.5× slower (bench/heavy.mjs
+   * --slowdown 1.5); drawn after the commit and copied in the next animation frame, the commit
+   * waits for the copy only. P keeps its frame: only the box that changed is drawn and copied. */
+  function compositeLater(i, m, multisample) {
+    const v = views[i];
+    const P = targetP(v);
+    // P's frame stands on the static layer of the cache's version: all of it on a new one.
+    if (!v.later || v.later.version !== cache.version) v.later = { version: cache.version, damage: null };
+    const d = composite(i, m, { x: 0, y: 0, w: v.w, h: v.h }, multisample, P, v.later);
+    v.later.damage = union(v.later.damage, d); // until present() copies it
+    renderer.setRenderTarget(null);
   }
 
   /** Playback's frames, multisampled and not, drawn once into targets of the views' sizes (in
@@ -348,17 +396,13 @@ export function createCompositor(renderer, scene, camera) {
   function prime(allMasks) {
     if (primed) return;
     primed = true;
-    const pr = renderer.getPixelRatio();
     allMasks.forEach((m, i) => {
       const v = views[i];
-      const P = target(v.w, v.h);
-      for (const multisample of [true, false]) {
-        delete v.prevBox; // all of the view
-        composite(i, m, { x: 0, y: 0, w: v.w / pr, h: v.h / pr }, multisample, P);
-      }
-      delete v.prevBox; // the first frame on the canvas draws all of it too
+      const P = targetP(v);
+      for (const multisample of [true, false])
+        composite(i, m, { x: 0, y: 0, w: v.w, h: v.h }, multisample, P, {}); // all of it
+      delete v.later; // compositeLater draws all of P first
       renderer.setRenderTarget(null);
-      P.dispose();
     });
   }
 
@@ -392,14 +436,15 @@ export function createCompositor(renderer, scene, camera) {
   }
 
   const _origin = new THREE.Vector2();
-  function compositeView(i, m, r, multisample, dst) {
+  function compositeView(i, m, r, multisample, dst, boxes) {
     const v = views[i];
     const mBox = screenBox(scene, camera, m.moving, v.w, v.h);
     const all = union(mBox, screenBox(scene, camera, m.overlay, v.w, v.h));
-    const damage = v.prevBox === undefined ? [0, 0, v.w, v.h] : union(all, v.prevBox);
-    v.prevBox = all;
-    if (!damage) return;
-    const pr = renderer.getPixelRatio();
+    const damage = boxes.prevBox === undefined ? [0, 0, v.w, v.h] : union(all, boxes.prevBox);
+    boxes.prevBox = all;
+    if (!dst) v.synced = false; // the canvas no longer shows P
+    if (!damage) return null;
+    const pr = dst ? 1 : renderer.getPixelRatio();
     const scissor = ([x0, y0, x1, y1]) =>
       renderer.setScissor(r.x + x0 / pr, r.y + y0 / pr, (x1 - x0) / pr, (y1 - y0) / pr);
     const auto = renderer.autoClear;
@@ -436,6 +481,7 @@ export function createCompositor(renderer, scene, camera) {
     camera.layers.mask = m.overlay;
     renderer.render(scene, camera);
     renderer.autoClear = auto;
+    return damage;
   }
   /** Start compiling the shaders of the objects under the views' `key` masks ('first': what
    * the page's first frame draws, 'full': all) and the copy quad's, without waiting for them:
@@ -556,6 +602,7 @@ export function createCompositor(renderer, scene, camera) {
     fast,
     present,
     composite,
+    compositeLater,
     buildStep,
     ready,
     dispose,

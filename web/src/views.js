@@ -127,7 +127,7 @@ export function createViews(
   let pending = null; // { mode, version, tag }: a frame drawn into the targets, not shown yet
   let tag = 0; // what the scene holds (main.js: the bundle's revision), reported when shown
   /** Measured GPU ms of a full frame and of a fast frame (0: not yet). */
-  const cost = { full: 0, fast: 0 };
+  const cost = { full: 0, fast: 0, composite: 0 };
   stats.cost = cost;
   /** A fast frame's expected GPU ms: measured, else half a full frame's (0.18 of it for the
    * default scene, 0.42 for the 100,001-frame one). */
@@ -302,11 +302,14 @@ export function createViews(
     prevChange = -Infinity;
   }
   /** Only the frame changed (playback, scrubbing): the moving objects moved. `lagging`: playback
-   * is more than a frame late (timeline.js). */
+   * is more than a frame late (timeline.js). The drawing lags too when the last frame change is
+   * not drawn yet (the GPU still busy with the frame before: the 100,001-frame scene's frames
+   * multisampled took SwiftShader 28 ms, animation frames 17 ms apart). */
   function invalidateFrame(lagging = false) {
+    const behind = frameDirty || later || pending?.mode === 'composite';
     frameDirty = true;
     lastFrameChange = performance.now();
-    lags.push(lagging);
+    lags.push(lagging || behind);
     if (lags.length > LAG_WINDOW) lags.shift();
     if (lags.filter(Boolean).length >= LAGS_TO_ADAPT) multisample = false;
     stats.multisample = multisample;
@@ -387,8 +390,13 @@ export function createViews(
     if (pending) {
       // Shown even if something changed since it was drawn (the next step draws the change). No
       // fence: the copy is cheap, and in software compositing this frame's commit waits for it.
+      const was = pending.mode;
       show(pending.mode, true, pending.version, pending.tag);
       pending = null;
+      if (was === 'composite' && frameDirty && comp.ready(version)) {
+        drawLater(); // the next playback frame, after this frame's commit
+        frameDirty = false;
+      }
       return true;
     }
     const t = performance.now();
@@ -405,8 +413,10 @@ export function createViews(
       const first = shown.mode === 'first';
       draw(burst || first ? 'fast' : 'full', first);
     } else if (frameDirty) {
-      if (comp.ready(version)) draw('composite');
-      else if (fastCost() > SLOW_FRAME_MS) {
+      if (comp.ready(version)) {
+        drawLater(); // shown by a later update
+        drew = false;
+      } else if (fastCost() > SLOW_FRAME_MS) {
         // Playback before the static layer is cached, fast frames slow (the 100,001-frame
         // scene's: ~200 ms, a long task each): the cache is built first, the timeline going on.
         if (settled) step();
@@ -422,6 +432,29 @@ export function createViews(
     } else drew = false;
     frameDirty = false;
     return drew && !pending;
+  }
+
+  /** A playback frame drawn into the views' targets (compositor.js compositeLater) in a task of
+   * its own after this animation frame's commit, shown by the first update after the GPU is done
+   * with it: the commit of a frame drawn onto the canvas waits for the GPU (see gpuBusy), the
+   * copy a frame later costs it little. A frame shown an animation frame late, against a main
+   * thread that does not wait for the GPU's work of each (the 100,001-frame scene's: 16–23 ms
+   * of SwiftShader, its playback frames tasks of 35–67 ms on a main thread 1.5× slower). */
+  let later = false; // drawLater's task is queued
+  function drawLater() {
+    if (later) return;
+    later = true;
+    setTimeout(() => {
+      later = false;
+      if (pending || gpuBusy() || !comp.ready(version)) {
+        frameDirty = true; // drawn by a later update
+        return;
+      }
+      viewRects().forEach((_, i) => comp.compositeLater(i, MASKS[i], multisample));
+      stats.composite++;
+      pending = { mode: 'composite', version, tag };
+      fence = fenced('composite');
+    });
   }
 
   function step() {
@@ -581,15 +614,21 @@ export function createViews(
     },
     prepare,
     stats,
-    /** Draw both views now by one path ('full', 'fast', 'composite', 'composite-single'): for
-     * tools comparing them. */
+    /** Draw both views now by one path ('full', 'fast', 'composite', 'composite-later', and
+     * the last two '-single': as while playback lags, not multisampled): for tools comparing
+     * them. 'composite-later': drawn into the views' targets and copied at once (drawLater). */
     drawAs(mode) {
       if (mode !== 'full' && mode !== 'fast' && !comp.ready(version)) return false;
-      // 'composite-single': a playback frame as drawn while playback lags (not multisampled).
       const keep = multisample;
-      if (mode === 'composite-single') multisample = false;
+      if (mode.endsWith('-single')) multisample = false;
       try {
-        draw(mode === 'composite-single' ? 'composite' : mode, true);
+        if (mode.startsWith('composite-later')) {
+          viewRects().forEach((g, i) => {
+            comp.compositeLater(i, MASKS[i], multisample);
+            comp.present(i, 'composite', g);
+          });
+          show('composite');
+        } else draw(mode.startsWith('composite') ? 'composite' : mode, true);
       } finally {
         multisample = keep;
       }
