@@ -324,7 +324,7 @@ export function createCompositor(renderer, scene, camera) {
         });
       }
     });
-    out.push(() => prime(allMasks));
+    out.push(...primeSteps(allMasks));
     return out;
   }
 
@@ -391,19 +391,19 @@ export function createCompositor(renderer, scene, camera) {
    * the canvas's formats) instead of the canvas: the page's first playback frame cost
    * SwiftShader 35–75 ms more than the next (a first use; afterwards a new scene's first
    * playback frame costs what the next ones do), and on the canvas its commit waited for it.
-   * Called once, as the cache's last build step (fenced). */
+   * Once, as the cache's last build steps (fenced): one per view and kind (all four in one
+   * step took 46 ms of a 1.5× slower main thread). */
   let primed = false;
-  function prime(allMasks) {
-    if (primed) return;
-    primed = true;
-    allMasks.forEach((m, i) => {
-      const v = views[i];
-      const P = targetP(v);
-      for (const multisample of [true, false])
-        composite(i, m, { x: 0, y: 0, w: v.w, h: v.h }, multisample, P, {}); // all of it
-      delete v.later; // compositeLater draws all of P first
-      renderer.setRenderTarget(null);
-    });
+  function primeSteps(allMasks) {
+    if (primed) return [];
+    return allMasks.flatMap((m, i) =>
+      [true, false].map((multisample) => () => {
+        const v = views[i];
+        composite(i, m, { x: 0, y: 0, w: v.w, h: v.h }, multisample, targetP(v), {}); // all of it
+        delete v.later; // compositeLater draws all of P first
+        primed ||= i === allMasks.length - 1 && !multisample;
+      }),
+    );
   }
 
   /** The objects of `layersMask` with a material (the fill quad aside). */

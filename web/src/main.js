@@ -31,6 +31,7 @@ import { createProgress } from './progress.js';
 import {
   runInSlices,
   sliceFor,
+  HEAVY_COUNT,
   statusText,
   boxWarningText,
   markerStagesOf,
@@ -61,6 +62,11 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
   // back (showIdle), since boot.js asked for it before this function ran.
   let drawToken = 0;
   let drawing = false;
+  // After a heavy bundle's last stage, one animation frame draws no view: the page lays out and
+  // paints what the stages changed (panel, editor, plots: 20–30 ms for a 100,001-frame scene on
+  // a 1.5× slower main thread) apart from the scene's first frame (20–35 ms): together one task
+  // of 68–85 ms (bench/heavy.mjs --slowdown 1.5).
+  let restFrame = false;
   // Cancel (after 200 ms of computing): stop the worker, keep the scene drawn and its draft.
   const progress = createProgress($('busy'), {
     onCancel() {
@@ -340,6 +346,7 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
         timeline.setTiming(b.count, s.fps, s.duration);
         timeline.showTiming(session.draft.fps, session.draft.duration);
         drawing = false; // onFrame waits while a bundle is drawn: this is the stage that shows it
+        restFrame = b.count > HEAVY_COUNT;
         onFrame(timeline.frame);
         saveNewest(session.valid, viewState());
         linkSoon();
@@ -577,10 +584,11 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
       // Half-way through drawing a bundle nothing is drawn: a frame of the half-drawn scene cost
       // the GPU what the finished one does (300–500 ms), and the finished one waited behind it.
       let drew = false;
-      if (!drawing) {
+      if (!drawing && !restFrame) {
         timeline.tick(now);
         drew = views.update();
       }
+      restFrame = false;
       // The canvas shows a newer bundle: a scene waiting behind it goes to the worker (client.js).
       if (views.stats.shownTag !== shownTag) {
         shownTag = views.stats.shownTag;

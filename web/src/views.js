@@ -387,7 +387,11 @@ export function createViews(
       stats.gpuWaits++;
       return false;
     }
-    if (pending) {
+    if (pending?.mode === 'composite' && pending.version !== version) {
+      // A playback frame of a scene changed since (drawLater's task may have run half-way
+      // through a bundle's drawing stages): not shown, the change is drawn below.
+      pending = null;
+    } else if (pending) {
       // Shown even if something changed since it was drawn (the next step draws the change). No
       // fence: the copy is cheap, and in software compositing this frame's commit waits for it.
       const was = pending.mode;
@@ -620,7 +624,7 @@ export function createViews(
     drawAs(mode) {
       if (mode !== 'full' && mode !== 'fast' && !comp.ready(version)) return false;
       const keep = multisample;
-      if (mode.endsWith('-single')) multisample = false;
+      multisample = !mode.endsWith('-single'); // whatever the frame changes before said
       try {
         if (mode.startsWith('composite-later')) {
           viewRects().forEach((g, i) => {
