@@ -113,12 +113,16 @@ export async function measureHeavy({
   const d0 = await drawn();
   await page.click('[data-tl=play]');
   const rssMax = {};
+  let dHalf = null;
   for (let i = 0; i < 10; i++) {
     await page.waitForTimeout(500);
     for (const [k, v] of Object.entries(chromiumRss(browserPid))) rssMax[k] = Math.max(rssMax[k] ?? 0, v);
+    if (i === 4) dHalf = await drawn();
   }
   const d1 = await drawn();
   const canvasFramesPerSecond = ((d1.n - d0.n) * 1000) / (d1.t - d0.t);
+  // The last 2.5 s only: the static layer is cached by then (its build draws no frame).
+  const canvasFramesPerSecondLate = ((d1.n - dHalf.n) * 1000) / (d1.t - dHalf.t);
   const r = await page.evaluate(
     ([m, pm, fps]) => {
       const shown = window.__shown;
@@ -152,6 +156,7 @@ export async function measureHeavy({
     computeMs,
     ...r,
     canvasFramesPerSecond,
+    canvasFramesPerSecondLate,
     wasmMiB: Math.round(wasm / 2 ** 20),
     rssMaxMiB: Object.fromEntries(Object.entries(rssMax).map(([k, v]) => [k, Math.round(v / 2 ** 20)])),
     load: os.loadavg()[0].toFixed(1),

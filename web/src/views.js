@@ -37,6 +37,8 @@ const LAGS_TO_ADAPT = 3;
 /** Playback draws no fast frame expected to take the GPU longer while the cache is built (see
  * gpuBusy): in software compositing, a longer frame onto the canvas is a long task. */
 const SLOW_FRAME_MS = 50;
+/** See nearlyDone. */
+const NEARLY_MS = 20;
 /** Fast frames: the resolution scale follows the time between them, within these bounds. */
 const SCALE_MIN = 0.35;
 const FAST_TARGET_MS = 50;
@@ -132,6 +134,19 @@ export function createViews(
   /** A fast frame's expected GPU ms: measured, else half a full frame's (0.18 of it for the
    * default scene, 0.42 for the 100,001-frame one). */
   const fastCost = () => cost.fast || 0.5 * cost.full;
+  /** A playback frame drawn later (drawLater) is shown once the GPU is expected to finish it
+   * within NEARLY_MS (its measured cost: the time its fence took to signal, which overstates it
+   * while playing: 25–30 ms against 11–15 for the 100,001-frame scene's frame synchronised
+   * alone): this frame's commit waits for that rest. Shown only once the fence signalled, every
+   * other animation frame showed one (30 frames a second, against 50 drawn onto the canvas
+   * directly); shown at the next animation frame whatever the cost, tasks of 51–60 ms came back
+   * at a main thread 1.5–2× slower (bench/heavy.mjs --slowdown). */
+  function nearlyDone() {
+    if (pending?.mode !== 'composite' || !cost.composite) return false;
+    if (performance.now() - fence.at < cost.composite - NEARLY_MS) return false;
+    fence = null; // still measured (fenceAfter polls on)
+    return true;
+  }
   function gpuBusy() {
     if (!fence) return false;
     if (!fence.done && !gl.isContextLost()) return true;
@@ -383,7 +398,7 @@ export function createViews(
       controls.enableDamping = true;
       onRest();
     }
-    if (gpuBusy()) {
+    if (gpuBusy() && !nearlyDone()) {
       stats.gpuWaits++;
       return false;
     }
