@@ -80,6 +80,15 @@ test('phone: the views and the scene form fit the first screen, and swiping a vi
     assert.ok(gl.height > 300, `the views are ${gl.height} px high`);
     assert.ok(preset.y + preset.height <= 844, `the Preset select is on the first screen (${preset.y})`);
     assert.ok(g.y < 844 + 844 * 0.6, `g is one swipe away (${g.y})`);
+    // The header's buttons inside the window, its tagline not squeezed into a column (seen: the
+    // theme button cut off at the edge, the tagline 5 lines of a word or two).
+    for (const b of await page.locator('header button:visible').all()) {
+      const box = await b.boundingBox();
+      const name = await b.textContent();
+      assert.ok(box.x >= 0 && box.x + box.width <= 390, `${name.trim()}: x ${box.x}…${box.x + box.width}`);
+    }
+    const tagline = await page.locator('.tagline').boundingBox();
+    assert.ok(tagline.width > 250, `the tagline is ${tagline.width} px wide`);
     await page.screenshot({ path: shotPath('phone.png') });
     const cdp = await ctx.newCDPSession(page);
     const x = gl.x + gl.width / 2;
