@@ -5,7 +5,8 @@
 // continuously, by one of compositor.js's paths: at rest the full-quality frame; while the camera
 // moves or changes come in quick succession (a slider drag) a fast frame at an adaptive
 // resolution, back to full quality REST_MS after the last change; during playback (only the frame
-// changed) the moving objects over the cached static layer, built in idle frames. snapshot()
+// changed) the moving objects over the cached static layer, built in idle frames, drawn after
+// the animation frame's commit and shown in a later one (drawLater). snapshot()
 // renders both views side by side at any scale (figures).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
@@ -403,7 +404,7 @@ export function createViews(
 
   /** A playback frame drawn into the views' targets (compositor.js compositeLater) in a task of
    * its own after this animation frame's commit, shown by the first update after the GPU is done
-   * with it: the commit of a frame drawn onto the canvas waits for the GPU (see gpuBusy), the
+   * with it or nearly (nearlyDone): the commit of a frame drawn onto the canvas waits for the GPU (see gpuBusy), the
    * copy a frame later costs it little. A frame shown an animation frame late, against a main
    * thread that does not wait for the GPU's work of each (the 100,001-frame scene's: 16–23 ms
    * of SwiftShader, its playback frames tasks of 35–67 ms on a main thread 1.5× slower). */
