@@ -101,7 +101,8 @@ export async function measureHeavy({
   await page.waitForTimeout(500);
   const count = await page.evaluate(() => window.__velocurve.summary.count);
   await recordShownFrames(page);
-  // Play: from the click to its handling and the next paint (Event Timing).
+  // Play: from the click to its handling and the next paint (Event Timing: null when under its
+  // 16-ms threshold).
   // What the canvas drew (views.js stats: frames by each path; the readout above counts the
   // frame numbers shown, the canvas may skip some while the GPU is busy).
   const drawn = () =>

@@ -720,8 +720,8 @@ function pageLines(page, lines) {
       lines.push(
         `page: ${h.scene} at ${h.viewport}: ${h.count} frames computed and drawn in ${fmtMs(h.computeMs)}, ` +
           `long tasks ${h.longTasksComputeMs.join(', ') || 'none'} ms while computing, ` +
-          `${h.longTasksPlayMs.join(', ') || 'none'} ms while playing; Play answers in ${fmtMs(h.playClickMs)}; ` +
-          `${h.shownPerSecond.toFixed(1)} frame numbers shown per s (the canvas drew ${h.canvasFramesPerSecond?.toFixed(1)} frames per s), ${h.sceneSecondsPerSecond.toFixed(3)} scene s per s; ` +
+          `${h.longTasksPlayMs.join(', ') || 'none'} ms while playing; Play answers in ${h.playClickMs == null ? 'under 16 ms (Event Timing reports a click from 16 ms on)' : fmtMs(h.playClickMs)}; ` +
+          `${h.shownPerSecond.toFixed(1)} frame numbers shown per s (the canvas drew ${h.canvasFramesPerSecond?.toFixed(1)} frames per s, ${h.canvasFramesPerSecondLate?.toFixed(1)} once the static layer was cached), ${h.sceneSecondsPerSecond.toFixed(3)} scene s per s; ` +
           `renderer process ${h.rssMaxMiB.renderer} MiB (JS heap ${h.jsHeapMiB}, wasm ${h.wasmMiB}), GPU process ${h.rssMaxMiB['gpu-process']} MiB`,
       );
     else if (h) lines.push(`page: heavy scene: ${h.error}`);
