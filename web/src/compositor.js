@@ -213,7 +213,7 @@ export function createCompositor(renderer, scene, camera) {
       if (v[mode]) toCanvas(v[mode], r);
       return;
     }
-    if (!v.P) return;
+    if (!v.P || !v.later) return; // resized (or primed) since it was drawn
     const d = v.synced ? v.later.damage : [0, 0, v.w, v.h];
     if (d) {
       const pr = renderer.getPixelRatio();
@@ -371,7 +371,7 @@ export function createCompositor(renderer, scene, camera) {
   }
 
   /** A playback frame of view i drawn into the view's target P instead of the canvas, for
-   * present(i, 'composite') to copy to it later (views.js: after the GPU is done with it). In
+   * present(i, 'composite') to copy to it later (views.js: once the GPU is nearly done). In
    * software compositing the commit of a frame that drew into the canvas waits for the GPU to
    * finish all it was given: the 100,001-frame scene's composite (~16 ms of SwiftShader) made
    * its playback frames tasks of 35–67 ms on a main thread 1.5× slower (bench/heavy.mjs
