@@ -37,42 +37,9 @@ import { PEELS, QUAD_VERTEX, COPY, DEPTH_FILL, OVER } from './shaders.js';
 import { peelOf, peelUniforms, layeredOf, layerUniforms, withVariants } from './variants.js';
 import { warmKinds, warmOnCanvas } from './warmup.js';
 import { screenBox, union } from './screenBox.js';
-
-/** Layers (views.js sets the camera): 0 and the view's layer (1, 2) are static opaque objects;
- * these four per view layer (1 linear, 2 velocity) the rest. */
-export const GLASS_COMMON = 6;
-export const glassLayer = (viewLayer) => 6 + viewLayer; // 7, 8: transparent static objects of one view
-export const movingLayer = (viewLayer) => 8 + viewLayer; // 9, 10: moved by playback
-export const overlayLayer = (viewLayer) => 10 + viewLayer; // 11, 12: arrows (no depth test)
+import { allOf } from './layers.js';
 
 const CLEAR_NONE = new THREE.Color(0, 0, 0);
-
-function mask(bits) {
-  const l = new THREE.Layers();
-  l.disableAll();
-  for (const b of bits) l.enable(b);
-  return l.mask;
-}
-
-/** The camera masks of view `layer`. */
-export function masks(layer) {
-  const opaque = [0, layer];
-  const glass = [GLASS_COMMON, glassLayer(layer)];
-  const moving = [movingLayer(layer)];
-  const overlay = [overlayLayer(layer)];
-  return {
-    full: mask([...opaque, ...glass, ...moving, ...overlay]),
-    first: mask([...opaque, ...moving]), // the page's first frame (views.js)
-    static: mask([...opaque, ...glass]),
-    opaque: mask(opaque),
-    glass: mask(glass),
-    moving: mask(moving),
-    overlay: mask(overlay),
-  };
-}
-
-/** The layers of `key` ('full', 'moving', …) of every view's masks, as one camera mask. */
-const allOf = (allMasks, key) => allMasks.reduce((m, x) => m | x[key], 0);
 
 function target(w, h, { samples = 0, depth = false, linear = false, float = false } = {}) {
   const filter = linear ? THREE.LinearFilter : THREE.NearestFilter;

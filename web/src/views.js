@@ -10,10 +10,11 @@
 // renders both views side by side at any scale (figures).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { createCompositor, masks } from './compositor.js';
+import { createCompositor } from './compositor.js';
+import { masks } from './layers.js';
 import { fenceAfter } from './fence.js';
 import { fitView } from './fit.js';
-export { glassLayer, movingLayer, overlayLayer, GLASS_COMMON } from './compositor.js';
+export { glassLayer, movingLayer, overlayLayer, GLASS_COMMON } from './layers.js';
 
 export const LAYER_LINEAR = 1;
 export const LAYER_VELOCITY = 2;
