@@ -5,7 +5,7 @@ import { VitePWA } from 'vite-plugin-pwa';
 // base './' gives relative asset paths, so web/dist works from any static server or sub-folder.
 // vite-plugin-pwa writes the web app manifest and a Workbox service worker (sw.js) that
 // precaches the whole build, so that the page works offline after a first visit; the page
-// registers it itself, on demand (web/src/pwa.js), hence injectRegister: false.
+// registers it itself, on demand (web/src/teaching/pwa.js), hence injectRegister: false.
 export default defineConfig({
   root: 'web',
   base: './',

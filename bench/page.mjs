@@ -90,10 +90,10 @@ function checks() {
   return { exactMaxDiff: maxDiff, wasmMeshCounts: [...wasm.meshCounts()], jsMeshCounts: c.meshCounts };
 }
 
-/** The page's real worker (web/src/worker.js) computing the benchmark scene after a parameter
+/** The page's real worker (web/src/compute/worker.js) computing the benchmark scene after a parameter
  * change, timed from postMessage to the answer: what the user waits for. */
 async function workerRoundTrip({ smoke = false, reps = 9 } = {}) {
-  const worker = new Worker(new URL('../web/src/worker.js', import.meta.url), { type: 'module' });
+  const worker = new Worker(new URL('../web/src/compute/worker.js', import.meta.url), { type: 'module' });
   let id = 0;
   const ask = (sceneJson) =>
     new Promise((resolve, reject) => {

@@ -33,7 +33,13 @@ lint() {
   cargo fmt --all -- --check &&
     cargo clippy --workspace --all-targets --all-features --quiet -- -D warnings &&
     cargo clippy -p velocurve-wasm --target wasm32-unknown-unknown --all-targets --features bench,fit,gltf --quiet -- -D warnings &&
-    prettier --check --log-level warn web/src web/index.html tests scripts bench vite.config.js package.json
+    prettier --check --log-level warn web/src web/index.html tests scripts bench vite.config.js eslint.config.js package.json &&
+    eslint web/src tests bench vite.config.js eslint.config.js
+}
+# The pure parts of the page (request queue, frame scheduler, knot model, playback clock, view
+# model, renderer classifier, formatting): node's test runner, no browser.
+unit() {
+  node --test --test-concurrency=2 tests/unit/
 }
 wasm_browser_tests() {
   local args=()
@@ -45,7 +51,8 @@ e2e() {
 }
 
 step "setup (toolchain, npm ci, Chromium, wasm build)" bash scripts/setup.sh --browser
-step "a. format + lint (cargo fmt, clippy -D warnings, prettier)" lint
+step "a. unit tests of the page's pure parts (node --test tests/unit, no browser)" unit
+step "a. format + lint (cargo fmt, clippy -D warnings, prettier, eslint)" lint
 step "b. cargo test --workspace --all-features" cargo test --workspace --all-features --quiet
 step "c. wasm-pack test --headless --chrome rust/wasm" wasm_browser_tests
 step "d. vite build + browser end-to-end tests" e2e

@@ -1,4 +1,4 @@
-// web/src/client.js against a stand-in Worker (Node, no browser): what a drag that outruns the
+// web/src/compute/client.js against a stand-in Worker (Node, no browser): what a drag that outruns the
 // core gets. An answer that finds a newer scene waiting resolves as a bundle to draw (it is
 // still newer than what the page shows), the newer scene is posted once the page says it showed
 // it (drawn()) or HOLD_MS later, and its `have` is read then; an error answer is dropped as
@@ -27,7 +27,7 @@ class FakeWorker {
   }
 }
 globalThis.Worker = FakeWorker;
-const { createClient } = await import('../../web/src/client.js');
+const { createClient } = await import('../../web/src/compute/client.js');
 
 const bundle = (k) => ({ meshKey: `m${k}`, traceKey: `t${k}`, scene: { k } });
 const settle = () => new Promise((r) => setTimeout(r, 0));

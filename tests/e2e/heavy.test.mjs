@@ -16,7 +16,7 @@ import {
   recordShownFrames,
   PRESET_DIR,
 } from './harness.mjs';
-import { markerSamples, markerGeometry, MAX_MARKERS } from '../../web/src/objects.js';
+import { markerSamples, markerGeometry, MAX_MARKERS } from '../../web/src/view3d/objects.js';
 
 let page, errors;
 useBrowser((s) => ({ page, errors } = s), {

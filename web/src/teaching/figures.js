@@ -4,10 +4,10 @@
 // Δs and error plots (the error plot with a Taylor method or the three.js arc table) as one SVG
 // of text and path elements, on white — a parallel writer of plots.js's plots, with plotkit's
 // ticks and value↔pixel mapping.
-import { ticks, frameOf } from './plotkit.js';
-import { layout } from './layout.js';
+import { ticks, frameOf } from '../plots/plotkit.js';
+import { layout } from '../compute/layout.js';
 import { CLEAR } from './theme.js';
-import { download } from './files.js';
+import { download } from '../ui/files.js';
 
 const INK = { dark: '#e6e6e6', light: '#1b1e24' };
 const MUTED = { dark: '#9aa0a6', light: '#4a5058' };

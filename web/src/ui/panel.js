@@ -6,7 +6,7 @@
 // Errors are shown by fields.js at each input's data-field. Method also lists the page-only
 // method "three.js arc table" (arcTable.js): the scene's method stays exact and
 // onPageMethod(name) keeps the choice in the view.
-import { numberOrText } from './fields.js';
+import { numberOrText } from '../scene/fields.js';
 
 const NAME_RE = /^[A-Za-z_][A-Za-z0-9_]*$/;
 

@@ -6,7 +6,7 @@
 // (teach.css drops the spinner's animation and the tour's transitions; nothing autoplays).
 // Printing: the light theme, the views as an image, and the scene as text (print.css rules in
 // teach.css), put back after printing.
-import { PLOT_COLORS } from './plotkit.js';
+import { PLOT_COLORS } from '../plots/plotkit.js';
 
 const KEY = 'velocurve:theme';
 export const CLEAR = { dark: 0x15171c, light: 0xf6f7f9 };

@@ -6,8 +6,8 @@
 // speed and duration like any other edit; its phase plane (ṡ against s, with the limit curve)
 // is drawn beside it. The numbers come from the core (layout.kinematics, layout.violation,
 // layout.phase); nothing here computes kinematics.
-import { numberOrText } from './fields.js';
-import { layout } from './layout.js';
+import { numberOrText } from '../scene/fields.js';
+import { layout } from '../compute/layout.js';
 import {
   createLayeredCanvas,
   frameOf,
@@ -16,7 +16,7 @@ import {
   drawLegend,
   drawCursor,
   PLOT_COLORS,
-} from './plotkit.js';
+} from '../plots/plotkit.js';
 
 /** The limits typed in the form, in the scene file's keys. */
 const SCALAR = [

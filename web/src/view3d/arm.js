@@ -4,8 +4,8 @@
 // target is out of reach draws a red line from the hand tip to the target. show(n) only moves
 // existing objects.
 import * as THREE from 'three';
-import { layout } from './layout.js';
-import { movingLayer } from './views.js';
+import { layout } from '../compute/layout.js';
+import { movingLayer } from '../render/views.js';
 
 /** The joints in layout.arm, shoulder to hand tip. */
 const JOINT_FIELDS = ['Shoulder', 'Elbow', 'Wrist', 'Tip'];

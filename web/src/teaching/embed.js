@@ -11,7 +11,7 @@
 // core's validator; a refused scene is answered with "error" and the scene shown stays. "frame"
 // is sent on every change of the frame shown (playing, seeking, a new scene), after "ready".
 // An embedded page never reads or writes this browser's saved scene (state.js setStorage).
-import { hashFor, MAX_HASH_CHARS } from './state.js';
+import { hashFor, MAX_HASH_CHARS } from '../scene/storage.js';
 
 /** Steps of the tour (tour.js checks it has this many). */
 export const TOUR_LENGTH = 10;

@@ -13,7 +13,7 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { createCompositor } from './compositor.js';
 import { masks } from './layers.js';
 import { fenceAfter } from './fence.js';
-import { fitView } from './fit.js';
+import { fitView } from '../view3d/fit.js';
 export { glassLayer, movingLayer, overlayLayer, GLASS_COMMON } from './layers.js';
 
 export const LAYER_LINEAR = 1;

@@ -8,7 +8,7 @@
 // The box and the arm follow the curve: when an edit changes the curve (g, q, a parameter) and
 // the user has not set the box (or the arm) himself, it becomes "auto". `locks` says which the
 // user set; it is saved with the view (view.js).
-import { sceneText, saveValid, saveDraft } from './state.js';
+import { sceneText, saveValid, saveDraft } from './storage.js';
 import { fieldKey, getAt, withAt, showFieldErrors } from './fields.js';
 
 /** The keys of the fields that define the curve (g, q, parameters). */

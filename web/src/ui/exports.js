@@ -1,7 +1,7 @@
 // The page's files and links: Export/Import scene, Export samples (CSV), Export BVH, Copy share
 // link, and the notice line that reports on them.
 import { download, onFilePicked } from './files.js';
-import { writeHash } from './state.js';
+import { writeHash } from '../scene/storage.js';
 
 const $ = (id) => document.getElementById(id);
 

@@ -7,8 +7,8 @@
 // meshes and nothing else, so the rest stays in the static layer (compositor.js); the surfaces
 // and the ghosts are on the transparent layers.
 import * as THREE from 'three';
-import { LAYER_LINEAR, LAYER_VELOCITY, GLASS_COMMON, glassLayer, movingLayer } from './views.js';
-import { layout } from './layout.js';
+import { LAYER_LINEAR, LAYER_VELOCITY, GLASS_COMMON, glassLayer, movingLayer } from '../render/views.js';
+import { layout } from '../compute/layout.js';
 
 export const COLORS = {
   g: 0x5c6bc0,

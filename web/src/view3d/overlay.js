@@ -3,8 +3,8 @@
 // three terms of eq. (10), p_{n+1} = p_n + vT·k + ½(vT)²·c + ½v̇T²·k, read from the core's
 // frame records (layout.frame: FrameField of rust/wasm, precomputed for every frame).
 import * as THREE from 'three';
-import { LAYERS, overlayLayer } from './views.js';
-import { layout } from './layout.js';
+import { LAYERS, overlayLayer } from '../render/views.js';
+import { layout } from '../compute/layout.js';
 
 export const ARROW_COLORS = { gradG: 0x8c9eff, gradQ: 0x64ffda, k: 0xffffff, c: 0xff5252 };
 /** The arrows: kind and its field in layout.frame. */

@@ -6,7 +6,7 @@
 // scene: the tab keeps it with the links it wrote (state.js saveNewest, newestOfTab). A camera
 // change alone saves the view in localStorage only, after VIEW_MS (a timer must never overwrite
 // a link the user has just pasted).
-import { writeHash, saveView, forgetTabLinks } from './state.js';
+import { writeHash, saveView, forgetTabLinks } from '../scene/storage.js';
 
 export const LINK_MS = 500;
 const VIEW_MS = 250;

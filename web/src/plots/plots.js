@@ -12,7 +12,7 @@ import {
   drawCursor,
   PLOT_COLORS,
 } from './plotkit.js';
-import { layout } from './layout.js';
+import { layout } from '../compute/layout.js';
 
 /** The largest of `a` and 0. */
 function maxOf(a) {

@@ -7,11 +7,11 @@
 // Close leaves it with the page as it was (scene, method, display, camera, frame, playback).
 // The tour is a non-modal role="dialog" named "Tour"; the step text is a polite live region.
 import * as THREE from 'three';
-import { LAYER_VELOCITY } from './views.js';
-import { layout } from './layout.js';
-import { fmt, vec, norm, ARROW_COLORS } from './overlay.js';
-import { fmt as fmtError } from './panel.js';
-import { sceneText } from './state.js';
+import { LAYER_VELOCITY } from '../render/views.js';
+import { layout } from '../compute/layout.js';
+import { fmt, vec, norm, ARROW_COLORS } from '../view3d/overlay.js';
+import { fmt as fmtError } from '../ui/panel.js';
+import { sceneText } from '../scene/storage.js';
 import { TOUR_LENGTH } from './embed.js';
 
 const esc = (s) =>

@@ -29,7 +29,7 @@ import init, {
   ViolationField,
   PhaseField,
   Limit,
-} from '../pkg/velocurve_wasm.js';
+} from '../../pkg/velocurve_wasm.js';
 
 /** Points of the speed curve sent for the editor and plots. */
 const SPEED_POINTS = 401;
@@ -52,7 +52,7 @@ const LAYOUT = {
 let extraCore = null;
 async function extra() {
   if (!extraCore) {
-    const m = await import('../pkg-extra/velocurve_wasm.js');
+    const m = await import('../../pkg-extra/velocurve_wasm.js');
     await m.default();
     extraCore = new m.Velocurve();
   }

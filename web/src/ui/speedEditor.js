@@ -3,8 +3,8 @@
 // tension/continuity/bias of the selected knot, presets, and s(t) = ∫v beneath. The curves drawn
 // are the core's (speedCurve), so what you see is what the sampler uses; the knots are local
 // and every edit calls onChange(speed) at once (the page re-samples live).
-import { createLayeredCanvas, frameOf, drawAxes, strokeSeries, drawCursor, PLOT_COLORS } from './plotkit.js';
-import { layout as bufferLayout } from './layout.js';
+import { createLayeredCanvas, frameOf, drawAxes, strokeSeries, drawCursor, PLOT_COLORS } from '../plots/plotkit.js';
+import { layout as bufferLayout } from '../compute/layout.js';
 
 const HIT = 8; // px: knot hit radius
 const MIN_KNOTS = 2;

@@ -2,8 +2,8 @@
 // drawing in stages (no long task), and the pure functions of a bundle that say what to show —
 // the status line, the box warning, the markers' size, the points the camera frames.
 import * as THREE from 'three';
-import { layout } from './layout.js';
-import { countUnreached, records, unreachedMask } from './records.js';
+import { layout } from '../compute/layout.js';
+import { countUnreached, records, unreachedMask } from '../compute/records.js';
 
 /** A stage starts in a task of its own once the stages before it in this task took `sliceMs`:
  * a task then holds at most that and one stage. SLICE_MS for most bundles, whose stages take a

@@ -5,7 +5,7 @@
 // its functions (see main.js); together they are the `app` the features work on.
 import { createEmbed, embedCode } from './embed.js';
 import { initTheme } from './theme.js';
-import { notice } from './exports.js';
+import { notice } from '../ui/exports.js';
 
 export function wireTeaching(parts, hooks) {
   const $ = (id) => document.getElementById(id);
