@@ -2,7 +2,8 @@
 //! [`crate::ik`]): the elbow-limited and soft reach, the shoulder cone ∠(u, r) ≤ `shoulder_cone`
 //! and the wrist cone ∠(h, f) ≤ `wrist_cone`. No pose leaves these limits.
 
-use super::solver::{angle, perp_unit, wrap, Arm, ArmPose, Rig};
+use super::geom::{angle, clamp_cone, perp_unit, reach_range, wrap};
+use super::solver::{Arm, ArmPose, Rig};
 use glam::DVec3;
 use std::f64::consts::PI;
 
@@ -121,23 +122,4 @@ impl Rig {
         };
         Arm::new(u, b, phi.clamp(self.phi[0], self.phi[1]))
     }
-}
-
-/// [d(φ_max), d(φ_min)] with d(φ)² = (L₀ + L₁)² − 4L₀L₁·sin²(φ/2) = L₀² + L₁² + 2L₀L₁·cos φ.
-pub(super) fn reach_range(l: [f64; 3], phi: [f64; 2]) -> [f64; 2] {
-    let d = |phi: f64| {
-        let h = (0.5 * phi).sin();
-        ((l[0] + l[1]).powi(2) - 4.0 * l[0] * l[1] * h * h).max(0.0).sqrt()
-    };
-    [d(phi[1]), d(phi[0])]
-}
-
-/// `v` turned toward `axis` until ∠(v, axis) ≤ max (toward `side` when v ∥ −axis).
-pub(super) fn clamp_cone(v: DVec3, axis: DVec3, max: f64, side: DVec3) -> DVec3 {
-    if angle(v, axis) <= max {
-        return v;
-    }
-    let perp =
-        perp_unit(v, axis).or_else(|| perp_unit(side, axis)).unwrap_or_else(|| axis.any_orthonormal_vector());
-    axis * max.cos() + perp * max.sin()
 }

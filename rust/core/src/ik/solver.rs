@@ -1,12 +1,11 @@
 //! The solve (section 2.4 of the paper: θ = f⁻¹(p_n) per frame): hand direction, the two-bone
 //! triangle with the elbow's flip guard, the pose and its local rotations, forward kinematics and
-//! the BVH Euler angles. The joint limits are enforced in [`super::limits`]; the model and the
-//! solve order are documented on [`crate::ik`].
+//! the BVH Euler angles. The joint limits are enforced in [`super::limits`], on the vector helpers of
+//! [`super::geom`]; the model and the solve order are documented on [`crate::ik`].
 
 use super::config::{rest_axis, ArmConfig, HandMode};
-use super::limits::reach_range;
+use super::geom::{angle, perp_unit, reach_range, signed_angle, unit_quat};
 use glam::{DMat3, DQuat, DVec3};
-use std::f64::consts::PI;
 
 /// BVH channel order of [`ArmPose::euler_deg`]: R = Rz(z)·Rx(x)·Ry(y), applied as BVH does.
 pub const EULER_CHANNELS: [&str; 3] = ["Zrotation", "Xrotation", "Yrotation"];
@@ -314,38 +313,5 @@ impl Rig {
             reached: false,
             distance: 0.0,
         }
-    }
-}
-
-pub(super) fn unit_quat(q: DQuat) -> DQuat {
-    let len = q.length();
-    if len.is_finite() && len > 0.0 {
-        q / len
-    } else {
-        DQuat::IDENTITY
-    }
-}
-
-/// ∠(u, v) in [0, π], accurate near 0 and π.
-pub(super) fn angle(u: DVec3, v: DVec3) -> f64 {
-    u.cross(v).length().atan2(u.dot(v))
-}
-
-/// Signed angle from `from` to `to` about `axis` (both ⟂ axis).
-pub(super) fn signed_angle(from: DVec3, to: DVec3, axis: DVec3) -> f64 {
-    axis.dot(from.cross(to)).atan2(from.dot(to))
-}
-
-pub(super) fn wrap(x: f64) -> f64 {
-    (x + PI).rem_euclid(2.0 * PI) - PI
-}
-
-/// unit(v − axis·(axis·v)), if it exists.
-pub(super) fn perp_unit(v: DVec3, axis: DVec3) -> Option<DVec3> {
-    let p = v - axis * axis.dot(v);
-    if p.length() > 1e-12 * v.length() {
-        p.try_normalize()
-    } else {
-        None
     }
 }

@@ -2,7 +2,8 @@
 //! placement and degenerate inputs (the `arm` JSON tests are in `crate::scene::arm`).
 
 use super::config::rest_axis;
-use super::solver::{angle, Rig, SWIVEL_RATE};
+use super::geom::angle;
+use super::solver::{Rig, SWIVEL_RATE};
 use super::*;
 use glam::{DMat3, DQuat, DVec3};
 use proptest::prelude::*;
