@@ -54,7 +54,7 @@
 //! `crossing: false` and its σ_min (golden-section search). Both are listed in
 //! [`Sampling::singular_points`](super::Sampling::singular_points), merged per point.
 
-use super::quad::rule_points;
+use super::quad::{arc, rule_points, substep, Seen};
 use super::SingularPoint;
 use crate::curve::{fmt_num, fmt_point, Curve, Frame};
 use crate::Error;
@@ -236,6 +236,13 @@ impl<'a> Marcher<'a> {
         Err(Error::new(format!("gave up after {MAX_SUBSTEPS} substeps advancing from {}", fmt_point(st.p))))
     }
 
+    /// Signed arc length from `pa` (travel tangent `n`, curvature vector `c` there) to a
+    /// nearby curve point `pb`.
+    pub fn arc_between(&self, pa: DVec3, n: DVec3, c: DVec3, pb: DVec3) -> f64 {
+        let sigma = n.dot(pb - pa);
+        arc(self.curve, pa, n, c, 0.0, sigma, &mut Seen::new()).map_or(sigma, |(s, _)| s)
+    }
+
     /// One substep of length `h` from `pa` (travel tangent `n`, frame `frame`), checked by the
     /// substep control (module docs). Accepted: the end point, k_raw there, and the located
     /// crossing if the crossing rule was applied. Rejected: the length to retry with.
@@ -248,7 +255,7 @@ impl<'a> Marcher<'a> {
         h: f64,
         raw_sign_before: f64,
     ) -> Result<Accepted, f64> {
-        let Some(mut sub) = self.substep(pa, n, frame.c, rate, h) else { return Err(0.5 * h) };
+        let Some(mut sub) = substep(self.curve, pa, n, frame.c, rate, h) else { return Err(0.5 * h) };
         if sub.k.dot(n).abs() < std::f64::consts::FRAC_1_SQRT_2 {
             return Err(0.5 * h);
         }
@@ -257,7 +264,7 @@ impl<'a> Marcher<'a> {
         }
         // The rule is chosen by the largest curvature seen, not only the one at the start.
         if rule_points(sub.seen.kappa * h) > sub.seen.points {
-            match self.substep(pa, n, frame.c, sub.seen.kappa, h) {
+            match substep(self.curve, pa, n, frame.c, sub.seen.kappa, h) {
                 Some(s2) => sub = s2,
                 None => return Err(0.5 * h),
             }

@@ -8,8 +8,11 @@
 //! node relative to the node spacing, and the least σ. The march uses these to reject a substep
 //! inside which the geometry changed (see the substep control in `march.rs`). They cost no
 //! evaluation beyond the nodes themselves.
+//!
+//! These are functions of the curve alone; the march ([`super::march`]) calls them, and they know
+//! nothing of it.
 
-use super::Marcher;
+use crate::curve::Curve;
 use glam::DVec3;
 
 /// Gauss–Legendre nodes (positive half) and weights on [−1, 1], for 3, 4 and 6 points.
@@ -71,7 +74,7 @@ pub(super) struct Seen {
 }
 
 impl Seen {
-    fn new() -> Seen {
+    pub(super) fn new() -> Seen {
         Seen { kappa: 0.0, seed: 0.0, sigma: f64::INFINITY, points: 0 }
     }
     fn add(&mut self, prev: &Node, node: &Node, guess: DVec3) {
@@ -94,95 +97,86 @@ pub(super) struct Substep {
     pub seen: Seen,
 }
 
-impl<'a> Marcher<'a> {
-    /// S(σ) = ∫₀^σ dσ'/|k·n| by Gauss–Legendre (see [`rule`]). The nodes are solved in order
-    /// along the curve, each seeded by a second-order step from the previous one
-    /// (p + τk + ½τ²c, τ = Δσ/|k·n|), so that Newton needs two iterations. Returns S and the last
-    /// node (σ, point, k oriented along n), which seeds the end point.
-    ///
-    /// `rate` (≥ κ = |c|) picks the rule: the substep's limiting rate, 0.3/h for a substep limited
-    /// by the near-singularity rule (`march.rs`), κ otherwise.
-    pub(super) fn arc(
-        &self,
-        pa: DVec3,
-        n: DVec3,
-        c: DVec3,
-        rate: f64,
-        sigma: f64,
-        seen: &mut Seen,
-    ) -> Option<(f64, Node)> {
-        let (half, has_centre) = rule(sigma.abs() * rate.max(c.length()));
-        seen.points = rule_points(sigma.abs() * rate.max(c.length()));
-        let mut sum = 0.0;
-        let mut prev = Node { sigma: 0.0, p: pa, k: n, raw: 1.0, sig: f64::INFINITY };
-        // Nodes in increasing x: the negative half reversed, the centre, the positive half.
-        let neg = half.iter().rev().filter(|(x, _)| *x > 0.0).map(|&(x, w)| (-x, w));
-        let pos = half.iter().filter(|(x, _)| *x > 0.0 || has_centre).copied();
-        for (x, w) in neg.chain(pos) {
-            let node = self.next_node(&prev, pa, n, c, 0.5 * sigma * (1.0 + x), seen)?;
-            sum += w / node.k.dot(n);
-            prev = node;
+/// S(σ) = ∫₀^σ dσ'/|k·n| by Gauss–Legendre (see [`rule`]). The nodes are solved in order
+/// along the curve, each seeded by a second-order step from the previous one
+/// (p + τk + ½τ²c, τ = Δσ/|k·n|), so that Newton needs two iterations. Returns S and the last
+/// node (σ, point, k oriented along n), which seeds the end point.
+///
+/// `rate` (≥ κ = |c|) picks the rule: the substep's limiting rate, 0.3/h for a substep limited
+/// by the near-singularity rule (`march.rs`), κ otherwise.
+pub(super) fn arc(
+    curve: &Curve,
+    pa: DVec3,
+    n: DVec3,
+    c: DVec3,
+    rate: f64,
+    sigma: f64,
+    seen: &mut Seen,
+) -> Option<(f64, Node)> {
+    let (half, has_centre) = rule(sigma.abs() * rate.max(c.length()));
+    seen.points = rule_points(sigma.abs() * rate.max(c.length()));
+    let mut sum = 0.0;
+    let mut prev = Node { sigma: 0.0, p: pa, k: n, raw: 1.0, sig: f64::INFINITY };
+    // Nodes in increasing x: the negative half reversed, the centre, the positive half.
+    let neg = half.iter().rev().filter(|(x, _)| *x > 0.0).map(|&(x, w)| (-x, w));
+    let pos = half.iter().filter(|(x, _)| *x > 0.0 || has_centre).copied();
+    for (x, w) in neg.chain(pos) {
+        let node = next_node(curve, &prev, pa, n, c, 0.5 * sigma * (1.0 + x), seen)?;
+        sum += w / node.k.dot(n);
+        prev = node;
+    }
+    Some((0.5 * sigma * sum, prev))
+}
+
+/// The curve point on the plane n·(x − pa) = σ, seeded from the node `prev`.
+pub(super) fn next_node(
+    curve: &Curve,
+    prev: &Node,
+    pa: DVec3,
+    n: DVec3,
+    c: DVec3,
+    sigma: f64,
+    seen: &mut Seen,
+) -> Option<Node> {
+    let tau = (sigma - prev.sigma) / prev.k.dot(n);
+    let guess = prev.p + tau * prev.k + 0.5 * tau * tau * c;
+    let (p, k, sig) = curve.solve_on_plane(guess, pa, n, sigma)?;
+    let raw = if k.dot(n) >= 0.0 { 1.0 } else { -1.0 };
+    let k = raw * k;
+    let node = Node { sigma, p, k, raw, sig };
+    seen.add(prev, &node, guess);
+    (k.dot(n) > 0.2).then_some(node)
+}
+
+/// One substep of arc length `h` from `pa` along the unit tangent `n`; `c` is the
+/// curvature vector at `pa`, `rate` picks the quadrature rule ([`arc`]). Returns the
+/// end point, the unit k (eq. 3, raw sign) there and what the last quadrature saw.
+pub(super) fn substep(curve: &Curve, pa: DVec3, n: DVec3, c: DVec3, rate: f64, h: f64) -> Option<Substep> {
+    let kappa2 = c.length_squared();
+    let mut sigma = h - kappa2 * h * h * h / 6.0;
+    for _ in 0..6 {
+        let mut seen = Seen::new();
+        let (s, last) = arc(curve, pa, n, c, rate, sigma, &mut seen)?;
+        let end = next_node(curve, &last, pa, n, c, sigma, &mut seen)?;
+        let kn = end.k.dot(n);
+        // f = dS/dσ = 1/(k·n), f' = −(c·n)/(k·n)³ (c at the end approximated by c at pa).
+        let f = 1.0 / kn;
+        let fp = -c.dot(n) / (kn * kn * kn);
+        let r = h - s;
+        // Solve r = f δ + ½ f' δ² for the small root δ.
+        let d0 = r / f;
+        let d = d0 - 0.5 * fp * d0 * d0 / f;
+        if d.abs() <= 1e-5 * h {
+            let fin = if d == 0.0 {
+                end
+            } else {
+                // The last correction is tiny: its node spacing says nothing about the curve.
+                next_node(curve, &end, pa, n, c, sigma + d, &mut Seen::new())?
+            };
+            // Return k with the raw sign of eq. (3), as the caller tracks orientation.
+            return Some(Substep { p: fin.p, k: fin.raw * fin.k, seen });
         }
-        Some((0.5 * sigma * sum, prev))
+        sigma += d;
     }
-
-    /// The curve point on the plane n·(x − pa) = σ, seeded from the node `prev`.
-    pub(super) fn next_node(
-        &self,
-        prev: &Node,
-        pa: DVec3,
-        n: DVec3,
-        c: DVec3,
-        sigma: f64,
-        seen: &mut Seen,
-    ) -> Option<Node> {
-        let tau = (sigma - prev.sigma) / prev.k.dot(n);
-        let guess = prev.p + tau * prev.k + 0.5 * tau * tau * c;
-        let (p, k, sig) = self.curve.solve_on_plane(guess, pa, n, sigma)?;
-        let raw = if k.dot(n) >= 0.0 { 1.0 } else { -1.0 };
-        let k = raw * k;
-        let node = Node { sigma, p, k, raw, sig };
-        seen.add(prev, &node, guess);
-        (k.dot(n) > 0.2).then_some(node)
-    }
-
-    /// One substep of arc length `h` from `pa` along the unit tangent `n`; `c` is the
-    /// curvature vector at `pa`, `rate` picks the quadrature rule ([`Marcher::arc`]). Returns the
-    /// end point, the unit k (eq. 3, raw sign) there and what the last quadrature saw.
-    pub(super) fn substep(&self, pa: DVec3, n: DVec3, c: DVec3, rate: f64, h: f64) -> Option<Substep> {
-        let kappa2 = c.length_squared();
-        let mut sigma = h - kappa2 * h * h * h / 6.0;
-        for _ in 0..6 {
-            let mut seen = Seen::new();
-            let (s, last) = self.arc(pa, n, c, rate, sigma, &mut seen)?;
-            let end = self.next_node(&last, pa, n, c, sigma, &mut seen)?;
-            let kn = end.k.dot(n);
-            // f = dS/dσ = 1/(k·n), f' = −(c·n)/(k·n)³ (c at the end approximated by c at pa).
-            let f = 1.0 / kn;
-            let fp = -c.dot(n) / (kn * kn * kn);
-            let r = h - s;
-            // Solve r = f δ + ½ f' δ² for the small root δ.
-            let d0 = r / f;
-            let d = d0 - 0.5 * fp * d0 * d0 / f;
-            if d.abs() <= 1e-5 * h {
-                let fin = if d == 0.0 {
-                    end
-                } else {
-                    // The last correction is tiny: its node spacing says nothing about the curve.
-                    self.next_node(&end, pa, n, c, sigma + d, &mut Seen::new())?
-                };
-                // Return k with the raw sign of eq. (3), as the caller tracks orientation.
-                return Some(Substep { p: fin.p, k: fin.raw * fin.k, seen });
-            }
-            sigma += d;
-        }
-        None
-    }
-
-    /// Signed arc length from `pa` (travel tangent `n`, curvature vector `c` there) to a
-    /// nearby curve point `pb`.
-    pub fn arc_between(&self, pa: DVec3, n: DVec3, c: DVec3, pb: DVec3) -> f64 {
-        let sigma = n.dot(pb - pa);
-        self.arc(pa, n, c, 0.0, sigma, &mut Seen::new()).map_or(sigma, |(s, _)| s)
-    }
+    None
 }

@@ -3,7 +3,7 @@
 //! sections and with gradients only, and merging what the marches met into one list
 //! ([`merge`]).
 
-use super::quad::Seen;
+use super::quad::{arc, Seen};
 use super::{Marcher, SingularPoint};
 use glam::DVec3;
 
@@ -89,7 +89,7 @@ impl<'a> Marcher<'a> {
         dir: f64,
         crossing: bool,
     ) {
-        let ds = self.arc(pa, n, c, 0.3 / t.abs(), t, &mut Seen::default()).map_or(t, |(s, _)| s);
+        let ds = arc(self.curve, pa, n, c, 0.3 / t.abs(), t, &mut Seen::default()).map_or(t, |(s, _)| s);
         self.singular.push(SingularPoint {
             p,
             s: s_at_a + dir * ds,
