@@ -1,5 +1,5 @@
 //! Vector helpers shared by the solve ([`super::solver`]) and the joint limits
-//! ([`super::limits`]): angles between directions, perpendicular parts, the cone clamp and the
+//! ([`super::joint_limits`]): angles between directions, perpendicular parts, the cone clamp and the
 //! elbow-limited reach (step 3 of the solve order in [`crate::ik`]). Pure functions of their
 //! arguments.
 

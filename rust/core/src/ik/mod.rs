@@ -60,13 +60,14 @@
 //! # Files
 //! `config.rs`: [`ArmConfig`], [`HandMode`], [`Limits`], the automatic placement and the
 //! validity checks; `solver.rs`: the solve above (steps 1–4), [`fk`] and the Euler angles;
-//! `limits.rs`: step 5, the reach and the joint limits; `geom.rs`: the vector helpers both use
-//! (angles, perpendicular parts, the cone clamp, the reach range). The scene file's `arm` object is read and
-//! written in `crate::scene::arm` ([`ArmConfig::from_json`], [`ArmConfig::to_json`]).
+//! `joint_limits.rs`: step 5, the reach and the joint limits; `geom.rs`: the vector helpers both
+//! use (angles, perpendicular parts, the cone clamp, the reach range). The scene file's `arm`
+//! object is read and written in `crate::scene::arm` ([`ArmConfig::from_json`],
+//! [`ArmConfig::to_json`]).
 
 mod config;
 mod geom;
-mod limits;
+mod joint_limits;
 mod solver;
 #[cfg(test)]
 mod tests;

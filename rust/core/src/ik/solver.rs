@@ -1,7 +1,7 @@
 //! The solve (section 2.4 of the paper: θ = f⁻¹(p_n) per frame): hand direction, the two-bone
 //! triangle with the elbow's flip guard, the pose and its local rotations, forward kinematics and
-//! the BVH Euler angles. The joint limits are enforced in [`super::limits`], on the vector helpers of
-//! [`super::geom`]; the model and the solve order are documented on [`crate::ik`].
+//! the BVH Euler angles. The joint limits are enforced in [`super::joint_limits`], on the vector
+//! helpers of [`super::geom`]; the model and the solve order are documented on [`crate::ik`].
 
 use super::config::{rest_axis, ArmConfig, HandMode};
 use super::geom::{angle, perp_unit, reach_range, signed_angle, unit_quat};

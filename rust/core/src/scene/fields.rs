@@ -1,6 +1,7 @@
 //! Reading the fields of the scene file: the JSON helpers shared by every part of the parser
-//! (`mod.rs`, `speed.rs`, `arm.rs`). Each returns an [`Error`] that carries the field's path as
-//! data ([`Error::at`]); the message says what was expected and what was found.
+//! (`mod.rs`, `speed_field.rs`, `limits_field.rs`, `arm.rs`). Each returns an [`Error`] that
+//! carries the field's path as data ([`Error::at`]); the message says what was expected and what
+//! was found.
 //!
 //! Found values are rendered in one of two ways, kept because tests pin both: [`short`] (the JSON
 //! text, clipped to 40 characters: `[0,0]`) for the top-level fields, [`show`] (items spaced and

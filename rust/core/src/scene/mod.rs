@@ -30,7 +30,7 @@
 //! | `bounds` | `[[xmin, ymin, zmin], [xmax, ymax, zmax]]`, each min < max, at most 1e6 across; or `"auto"`: fitted to the curve the motion runs on ([`auto`]) |
 //! | `resolution` | an integer from 2 to [`crate::mesh::MAX_RESOLUTION`] |
 //! | `arm` | `"auto"` (the same as leaving it out: placed automatically), or the arm (section 2.4 of the paper), see [`ArmConfig::from_json`]: `base`, `lengths` (required), `pole`, `pole_is_point`, `hand`, `hand_dir`, `limits` `{elbow, shoulder_cone, wrist_cone}`, `soft`, `rest_dir` |
-//! | `limits` | kinematic limits, each optional and positive ([`crate::limits::Limits`]): `speed`, `tangential_acceleration`, `normal_acceleration`, `acceleration` (\|p̈\|), `jerk` (\|d³p/dt³\|), `axis_speed` and `axis_acceleration` (`[x, y, z]`), `joint_speed` (deg/s) and `joint_acceleration` (deg/s²) for every joint channel. `velocurve fit` writes its result as a `kochanek-bartels` profile whose tensions and biases make it the fitted C¹ piecewise cubic v(t) (knots (tᵢ, vᵢ) with v̇(tᵢ) chosen; see [`crate::topp`]), or a `linear` one without `jerk` |
+//! | `limits` | kinematic limits, each optional and positive ([`crate::motion_limits::Limits`]): `speed`, `tangential_acceleration`, `normal_acceleration`, `acceleration` (\|p̈\|), `jerk` (\|d³p/dt³\|), `axis_speed` and `axis_acceleration` (`[x, y, z]`), `joint_speed` (deg/s) and `joint_acceleration` (deg/s²) for every joint channel. `velocurve fit` writes its result as a `kochanek-bartels` profile whose tensions and biases make it the fitted C¹ piecewise cubic v(t) (knots (tᵢ, vᵢ) with v̇(tᵢ) chosen; see [`crate::topp`]), or a `linear` one without `jerk` |
 //!
 //! # Errors
 //! Every error is a [`crate::Error`] whose [`field`](crate::Error::field) is the path of the
@@ -41,30 +41,30 @@
 //!
 //! # Files
 //! `mod.rs`: [`Scene`], the top-level keys and the scene's methods; `fields.rs`: the JSON helpers
-//! shared by the whole parser; `speed.rs`: `speed`; `limits.rs`: `limits`; `arm.rs`: `arm`
-//! ([`ArmConfig::from_json`], [`ArmConfig::to_json`]).
+//! shared by the whole parser; `speed_field.rs`: `speed`; `limits_field.rs`: `limits`; `arm.rs`:
+//! `arm` ([`ArmConfig::from_json`], [`ArmConfig::to_json`]).
 
 mod arm;
 pub mod auto;
 mod fields;
-mod limits;
-mod speed;
+mod limits_field;
+mod speed_field;
 #[cfg(test)]
 mod tests;
 
 use crate::curve::Curve;
 use crate::ik::ArmConfig;
-use crate::limits::Limits;
 use crate::mesh::{check_resolution, MAX_RESOLUTION};
+use crate::motion_limits::Limits;
 use crate::sampler::{Method, Timing};
 use crate::speed::{Interp, SpeedProfile};
 use crate::surface::Surface;
 use crate::Error;
 use fields::{check_keys, expr_text, number, object, short, type_name, vec3};
 use glam::DVec3;
-use limits::{limits_json, parse_limits};
+use limits_field::{limits_json, parse_limits};
 use serde_json::{json, Map, Value};
-use speed::parse_speed;
+use speed_field::parse_speed;
 
 /// Largest scene text accepted, in bytes.
 pub const MAX_SCENE_BYTES: usize = 1 << 20;

@@ -28,8 +28,8 @@ mod output;
 
 use crate::ik::{solve_sequence, ArmConfig, ArmPose, Target};
 use crate::kinematics::{sequence_kinematics, Kinematics};
-use crate::limits::{violations, Violation};
 use crate::mesh::{Mesh, Mesher};
+use crate::motion_limits::{violations, Violation};
 use crate::sampler::{
     frame_errors, sample, summarize, FrameError, Method, MethodErrors, Sample, SampleSpec, Sampling,
 };
@@ -122,7 +122,7 @@ pub struct Solution {
     kinematics: [OnceLock<Vec<Kinematics>>; 2],
 }
 
-/// The frames of one sequence over one limit (see [`crate::limits::violations`]).
+/// The frames of one sequence over one limit (see [`crate::motion_limits::violations`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SequenceViolation {
     pub sequence: Sequence,

@@ -28,7 +28,7 @@ use super::path::{PathGrid, PathPoint};
 use super::{knots::kb_knots, second, state, worst_ratios, Motion, PhasePlane};
 use crate::curve::fmt_num;
 use crate::kinematics::vddot;
-use crate::limits::Limits;
+use crate::motion_limits::Limits;
 use crate::speed::{Interp, SpeedProfile, MAX_KNOTS};
 use crate::Error;
 use glam::DVec3;
@@ -414,8 +414,8 @@ pub(super) fn fit(
     // limits that do not depend on the geometry's variation (speed, tangential, jerk), ten times
     // that for the others.
     let mut inner = *eff;
-    for kind in crate::limits::LimitKind::ALL {
-        use crate::limits::LimitKind::{Jerk, Speed, TangentialAcceleration};
+    for kind in crate::motion_limits::LimitKind::ALL {
+        use crate::motion_limits::LimitKind::{Jerk, Speed, TangentialAcceleration};
         let m = if matches!(kind, Speed | TangentialAcceleration | Jerk) {
             JERK_MARGIN
         } else {

@@ -1,6 +1,6 @@
 //! The fastest timing within limits (time-optimal path parameterisation, TOPP): the
 //! rest-to-rest motion over arc length L from the scene's start that honours every limit of
-//! the scene's `limits` ([`crate::limits::Limits`]), written back into the scene as its speed
+//! the scene's `limits` ([`crate::motion_limits::Limits`]), written back into the scene as its speed
 //! profile and duration ([`fit`], `velocurve fit`).
 //!
 //! # Algorithm
@@ -42,7 +42,7 @@ pub mod second;
 mod tests;
 
 use crate::curve::fmt_num;
-use crate::limits::{measure, LimitKind, Limits};
+use crate::motion_limits::{measure, LimitKind, Limits};
 use crate::scene::{Scene, MAX_FRAMES};
 use crate::speed::{Interp, Knot, SpeedProfile, MAX_KNOTS};
 use crate::Error;

@@ -17,7 +17,7 @@
 //! - Time: Δt_i = 2Δ/(√u_i + √u_{i+1}).
 
 use super::path::PathPoint;
-use crate::limits::Limits;
+use crate::motion_limits::Limits;
 use crate::Error;
 
 /// The constraints of one grid point on (u, x).

@@ -5,7 +5,7 @@
 //! (`limits.jerk: must be positive, got -1`).
 
 use super::fields::{check_keys, number, object, short};
-use crate::limits::{LimitKind, Limits};
+use crate::motion_limits::{LimitKind, Limits};
 use crate::Error;
 use serde_json::{json, Map, Value};
 
