@@ -2,7 +2,13 @@
 // static, transparent, moved by playback or overlaid, per view.
 import * as THREE from 'three';
 
-/** Layers (views.js sets the camera): 0 and the view's layer (1, 2) are static opaque objects;
+/** The views' own layers: the left view shows the linear sequence, the right one the velocity
+ * sequence (its markers, arm and arrows). */
+export const LAYER_LINEAR = 1;
+export const LAYER_VELOCITY = 2;
+export const LAYERS = [LAYER_LINEAR, LAYER_VELOCITY];
+
+/** Layers (the pipeline sets the camera's): 0 and the view's layer (1, 2) are static opaque objects;
  * these four per view layer (1 linear, 2 velocity) the rest. */
 export const GLASS_COMMON = 6;
 export const glassLayer = (viewLayer) => 6 + viewLayer; // 7, 8: transparent static objects of one view
@@ -24,7 +30,7 @@ export function masks(layer) {
   const overlay = [overlayLayer(layer)];
   return {
     full: mask([...opaque, ...glass, ...moving, ...overlay]),
-    first: mask([...opaque, ...moving]), // the page's first frame (views.js)
+    first: mask([...opaque, ...moving]), // the page's first frame (frameScheduler.js)
     static: mask([...opaque, ...glass]),
     opaque: mask(opaque),
     glass: mask(glass),
