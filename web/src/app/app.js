@@ -25,7 +25,7 @@ import { createPersistence } from './persist.js';
 import { wireExports, notice } from '../ui/exports.js';
 import { installDebugView } from '../debug/debugView.js';
 import { PAGE_METHOD } from '../ui/panel.js';
-import { applyArcTable } from '../compute/arcTable.js';
+import { toViewModel } from '../compute/viewModel.js';
 import { wireTeaching } from '../teaching/teaching.js';
 import { createProgress } from '../ui/progress.js';
 import {
@@ -124,7 +124,7 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
   setLayout(await client.layout());
   const plots = createPlots($('plot-v'), $('plot-ds'), $('plot-err'));
 
-  let current = null; // the bundle drawn
+  let current = null; // the view model drawn: the bundle and what the page derives (viewModel.js)
   let preset = ''; // the preset shown unchanged, '' for a custom scene
   let pageMethod = ''; // PAGE_METHOD: the three.js arc table on top of method exact (arcTable.js)
   const drawn = { meshKey: null, traceKey: null };
@@ -253,7 +253,7 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
       pageMethod = m;
       panel.setPageMethod(m);
       if (session.draft) panel.render(session.draft);
-      if (current) draw(current, false);
+      if (current) draw(current.bundle, false);
     }
     if (Number.isInteger(v.frame)) timeline.setFrame(v.frame);
     return views.setView(v.camera);
@@ -269,9 +269,11 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
   function showIdle() {
     if (!drawing) body.dataset.busy = String(client.busy);
   }
-  async function draw(b, reframe) {
+  async function draw(bundle, reframe) {
     if (drawToken === 0) performance.mark('velocurve:first-answer');
     const token = ++drawToken;
+    // Every stage and every reader of `current` reads the view model, never a changed bundle.
+    const b = (current = toViewModel(bundle, current, pageMethod));
     drawing = true;
     body.dataset.busy = 'true';
     try {
@@ -355,28 +357,17 @@ export async function main({ client, hooks, embed, fromHash, saved, newest, link
     ];
   }
 
-  /** The first stage: surfaces and curves (when the bundle has them), the method's part. */
+  /** The first stage: surfaces and curves (when the bundle has them). */
   function drawGeometry(b) {
     views.invalidate();
-    b.components = current?.components ?? [];
-    b.closed = current?.closed ?? [];
-    current = b;
     if (b.meshes) {
       b.meshes.forEach((m, i) => objects.setSurface(i, m.positions, m.normals, m.indices, m.coarse));
       drawn.meshKey = b.meshKey;
     }
     if (b.trace) {
       objects.setCurves(b.trace.components, b.trace.closed, b.trace.active);
-      b.components = b.trace.components;
-      b.closed = b.trace.closed;
       drawn.traceKey = b.traceKey;
     }
-    // The page-only method replaces the method's part of a bundle solved with method exact.
-    b.core ??= { exact: b.exact, frameErrors: b.frameErrors, errors: b.errors };
-    Object.assign(b, b.core, { arc: null, methodLabel: null });
-    if (pageMethod && b.method === 'exact') applyArcTable(b);
-    const [x0, y0, z0, x1, y1, z1] = b.bounds;
-    b.radius = 0.5 * Math.hypot(x1 - x0, y1 - y0, z1 - z0);
   }
 
   function markerStages(b) {
