@@ -111,62 +111,148 @@ pub fn dc_ds(curve: &Curve, p: DVec3, n: DVec3, kappa: f64, scale: f64) -> DVec3
     }
 }
 
-/// Unwrapped joint angles per frame: each channel's jumps of more than 180° between frames
-/// are taken as wraps (±360°).
-fn unwrapped(poses: &[ArmPose]) -> Vec<[f64; 9]> {
-    let mut out: Vec<[f64; 9]> = Vec::with_capacity(poses.len());
-    for p in poses {
-        let mut a = [0.0; 9];
-        for j in 0..3 {
-            for ch in 0..3 {
-                a[3 * j + ch] = p.euler_deg[j][ch];
-            }
-        }
-        if let Some(prev) = out.last() {
-            for c in 0..9 {
-                a[c] -= 360.0 * ((a[c] - prev[c]) / 360.0).round();
-            }
-        }
-        out.push(a);
+/// The joint angles (unwrapped), rates and accelerations of one frame, each per BVH channel.
+pub type JointRow = ([f64; 9], [f64; 9], [f64; 9]);
+
+/// Joint rates and accelerations by finite differences over frames of period `dt` (see the
+/// module docs), one frame at a time: keeps the unwrapped angles of frames n − 2 … n + 2 only.
+/// Each channel's jumps of more than 180° between frames are taken as wraps (±360°).
+pub struct JointRates<'a> {
+    poses: &'a [ArmPose],
+    dt: f64,
+    /// Unwrapped angles of frame j at `ring[j % 5]`, for the last 5 frames unwrapped.
+    ring: [[f64; 9]; 5],
+    /// Frames unwrapped so far.
+    unwrapped: usize,
+    /// The next frame.
+    at: usize,
+}
+
+impl<'a> JointRates<'a> {
+    pub fn new(poses: &'a [ArmPose], dt: f64) -> JointRates<'a> {
+        JointRates { poses, dt, ring: [[0.0; 9]; 5], unwrapped: 0, at: 0 }
     }
-    out
+
+    /// The unwrapped angles of frame `j` (at most 4 frames before the last one unwrapped).
+    fn theta(&mut self, j: usize) -> [f64; 9] {
+        while self.unwrapped <= j {
+            let u = self.unwrapped;
+            let p = &self.poses[u];
+            let mut a = [0.0; 9];
+            for jt in 0..3 {
+                for ch in 0..3 {
+                    a[3 * jt + ch] = p.euler_deg[jt][ch];
+                }
+            }
+            if u > 0 {
+                let prev = self.ring[(u - 1) % 5];
+                for c in 0..9 {
+                    a[c] -= 360.0 * ((a[c] - prev[c]) / 360.0).round();
+                }
+            }
+            self.ring[u % 5] = a;
+            self.unwrapped += 1;
+        }
+        self.ring[j % 5]
+    }
+}
+
+impl Iterator for JointRates<'_> {
+    type Item = JointRow;
+
+    fn next(&mut self) -> Option<JointRow> {
+        let (i, n, dt) = (self.at, self.poses.len(), self.dt);
+        if i >= n {
+            return None;
+        }
+        self.at += 1;
+        // Rate: central, one-sided at the ends; acceleration: central, the neighbour's at the ends.
+        let rate = match (i, n) {
+            (_, 1) => None,
+            (0, _) => Some((self.theta(0), self.theta(1), dt)),
+            (i, n) if i == n - 1 => Some((self.theta(i - 1), self.theta(i), dt)),
+            (i, _) => Some((self.theta(i - 1), self.theta(i + 1), 2.0 * dt)),
+        };
+        let acc = (n >= 3).then(|| {
+            let j = i.clamp(1, n - 2);
+            (self.theta(j - 1), self.theta(j), self.theta(j + 1))
+        });
+        let th = self.theta(i);
+        let (mut r, mut a) = ([0.0; 9], [0.0; 9]);
+        for c in 0..9 {
+            if let Some((lo, hi, h)) = rate {
+                r[c] = (hi[c] - lo[c]) / h;
+            }
+            if let Some((lo, mid, hi)) = acc {
+                a[c] = (hi[c] - 2.0 * mid[c] + lo[c]) / (dt * dt);
+            }
+        }
+        Some((th, r, a))
+    }
 }
 
 /// Joint rates and accelerations by finite differences over frames of period `dt` (see the
-/// module docs): (angles, rates, accelerations) per frame.
-pub fn joint_rates(poses: &[ArmPose], dt: f64) -> Vec<([f64; 9], [f64; 9], [f64; 9])> {
-    let th = unwrapped(poses);
-    let n = th.len();
-    let rate = |i: usize, c: usize| -> f64 {
-        match (i, n) {
-            (_, 0 | 1) => 0.0,
-            (0, _) => (th[1][c] - th[0][c]) / dt,
-            (i, n) if i == n - 1 => (th[i][c] - th[i - 1][c]) / dt,
-            (i, _) => (th[i + 1][c] - th[i - 1][c]) / (2.0 * dt),
-        }
-    };
-    let acc = |i: usize, c: usize| -> f64 {
-        if n < 3 {
-            return 0.0;
-        }
-        let j = i.clamp(1, n - 2);
-        (th[j + 1][c] - 2.0 * th[j][c] + th[j - 1][c]) / (dt * dt)
-    };
-    (0..n)
-        .map(|i| {
-            let (mut r, mut a) = ([0.0; 9], [0.0; 9]);
-            for c in 0..9 {
-                r[c] = rate(i, c);
-                a[c] = acc(i, c);
-            }
-            (th[i], r, a)
-        })
-        .collect()
+/// module docs): (angles, rates, accelerations) per frame ([`JointRates`], collected).
+pub fn joint_rates(poses: &[ArmPose], dt: f64) -> Vec<JointRow> {
+    JointRates::new(poses, dt).collect()
 }
 
-/// The kinematics of a sequence: its samples, the arm's poses along it, the frame period `dt`
-/// and the speed profile that timed it (`None` for a constant-speed sequence, v̈ = 0).
-/// `scale` is [`dc_ds`]'s length cap (the scene's longest march substep).
+/// The kinematics of a sequence one sample at a time ([`sequence_kinematics_iter`]): nothing
+/// is kept but the few joint angles the differences need.
+pub struct SequenceKinematics<'a> {
+    curve: &'a Curve,
+    samples: std::slice::Iter<'a, Sample>,
+    joints: JointRates<'a>,
+    speed: Option<&'a SpeedProfile>,
+    scale: f64,
+}
+
+impl Iterator for SequenceKinematics<'_> {
+    type Item = Kinematics;
+
+    fn next(&mut self) -> Option<Kinematics> {
+        let smp = self.samples.next()?;
+        let k = smp.k;
+        let c = smp.c_or_zero();
+        let (v, vd) = (smp.v, smp.vdot);
+        let vdd = self.speed.map_or(0.0, |sp| vddot(sp, smp.t));
+        let dc = if v != 0.0 { dc_ds(self.curve, smp.p, k, c.length(), self.scale) } else { DVec3::ZERO };
+        let (angle, rate, acc) = self.joints.next().unwrap_or(([0.0; 9], [0.0; 9], [0.0; 9]));
+        Some(Kinematics {
+            velocity: v * k,
+            acceleration: vd * k + v * v * c,
+            jerk: vdd * k + 3.0 * v * vd * c + v * v * v * dc,
+            a_t: vd,
+            a_n: v * v * c.length(),
+            vddot: vdd,
+            dc_ds: dc,
+            joint_angle: angle,
+            joint_rate: rate,
+            joint_acc: acc,
+        })
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        self.samples.size_hint()
+    }
+}
+
+/// The kinematics of a sequence, one per sample, computed as they are read: its samples, the
+/// arm's poses along it, the frame period `dt` and the speed profile that timed it (`None` for
+/// a constant-speed sequence, v̈ = 0). `scale` is [`dc_ds`]'s length cap (the scene's longest
+/// march substep).
+pub fn sequence_kinematics_iter<'a>(
+    curve: &'a Curve,
+    samples: &'a [Sample],
+    poses: &'a [ArmPose],
+    dt: f64,
+    speed: Option<&'a SpeedProfile>,
+    scale: f64,
+) -> SequenceKinematics<'a> {
+    SequenceKinematics { curve, samples: samples.iter(), joints: JointRates::new(poses, dt), speed, scale }
+}
+
+/// [`sequence_kinematics_iter`], collected.
 pub fn sequence_kinematics(
     curve: &Curve,
     samples: &[Sample],
@@ -175,31 +261,7 @@ pub fn sequence_kinematics(
     speed: Option<&SpeedProfile>,
     scale: f64,
 ) -> Vec<Kinematics> {
-    let joints = joint_rates(poses, dt);
-    samples
-        .iter()
-        .enumerate()
-        .map(|(i, smp)| {
-            let k = smp.k;
-            let c = smp.c_or_zero();
-            let (v, vd) = (smp.v, smp.vdot);
-            let vdd = speed.map_or(0.0, |sp| vddot(sp, smp.t));
-            let dc = if v != 0.0 { dc_ds(curve, smp.p, k, c.length(), scale) } else { DVec3::ZERO };
-            let (angle, rate, acc) = joints.get(i).copied().unwrap_or(([0.0; 9], [0.0; 9], [0.0; 9]));
-            Kinematics {
-                velocity: v * k,
-                acceleration: vd * k + v * v * c,
-                jerk: vdd * k + 3.0 * v * vd * c + v * v * v * dc,
-                a_t: vd,
-                a_n: v * v * c.length(),
-                vddot: vdd,
-                dc_ds: dc,
-                joint_angle: angle,
-                joint_rate: rate,
-                joint_acc: acc,
-            }
-        })
-        .collect()
+    sequence_kinematics_iter(curve, samples, poses, dt, speed, scale).collect()
 }
 
 #[cfg(test)]

@@ -27,7 +27,7 @@
 mod output;
 
 use crate::ik::{solve_sequence, ArmConfig, ArmPose, Target};
-use crate::kinematics::{sequence_kinematics, Kinematics};
+use crate::kinematics::{sequence_kinematics, sequence_kinematics_iter, Kinematics};
 use crate::mesh::{Mesh, Mesher};
 use crate::motion_limits::{violations, Violation};
 use crate::sampler::{
@@ -274,6 +274,30 @@ impl Solution {
             let curve = self.scene.curve();
             sequence_kinematics(curve, self.samples(seq), self.poses(seq), dt, speed, self.scene.max_step())
         })
+    }
+
+    /// The kinematics of `seq` for one pass over them (a writer's): the kept ones when
+    /// [`Solution::kinematics`] made them or will be asked for them (the scene has `limits`, whose
+    /// violations read them); otherwise computed as they are read and not kept, the same values
+    /// without their memory (a 100,001-frame sequence's take 34 MB).
+    pub fn kinematics_iter(&self, seq: Sequence) -> Box<dyn Iterator<Item = Kinematics> + '_> {
+        let (i, speed) = match seq {
+            Sequence::Velocity => (0, Some(&self.scene.speed)),
+            Sequence::Linear => (1, None),
+        };
+        if self.kinematics[i].get().is_some() || self.scene.limits.is_some() {
+            return Box::new(self.kinematics(seq).iter().copied());
+        }
+        let dt = 1.0 / self.scene.fps;
+        let curve = self.scene.curve();
+        Box::new(sequence_kinematics_iter(
+            curve,
+            self.samples(seq),
+            self.poses(seq),
+            dt,
+            speed,
+            self.scene.max_step(),
+        ))
     }
 
     /// Every run of frames over a limit of the scene, the velocity sequence first; empty when
