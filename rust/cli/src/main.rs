@@ -1,14 +1,14 @@
 //! `velocurve`: scene file in, samples (JSON or CSV), BVH or binary glTF out. Every command solves the
-//! scene once ([`Scene::solve`]) and prints one of the solution's writers.
+//! scene once ([`Scene::solve`]) and streams one of the writers of [`velocurve_core::export`] to
+//! standard output (or, for glTF, a file).
 //!
 //! Exit codes: 0 success; 2 bad input, including a scene file that cannot be read (one line on
 //! stderr naming the field); 1 the output could not be written (e.g. a closed pipe or a full
 //! disk).
 
-use std::io::{Read, Write};
+use std::io::{BufWriter, Read, Write};
 use std::process::ExitCode;
-use velocurve_core::bvh::Up;
-use velocurve_core::gltf::GltfOptions;
+use velocurve_core::export::{self, BvhOptions, ExportError, GltfOptions, Up};
 use velocurve_core::{Mesher, Scene, Sequence};
 
 const HELP: &str = "velocurve: velocity interpolation along implicit curves g = q = 0
@@ -43,6 +43,14 @@ enum Failure {
     Input(String),
     /// The output could not be written (exit code 1).
     Output(String),
+    /// Standard output failed while text was written to it (a closed pipe, a full disk): exit
+    /// code 1, and nothing more to say.
+    Closed,
+}
+
+/// Write text to `out` with `f` and flush it; a failure is the output's ([`Failure::Closed`]).
+fn print<W: Write>(out: &mut W, f: impl FnOnce(&mut W) -> std::io::Result<()>) -> Result<(), Failure> {
+    f(out).and_then(|()| out.flush()).map_err(|_| Failure::Closed)
 }
 
 fn read_scene(path: &str) -> Result<String, Failure> {
@@ -60,10 +68,11 @@ fn read_scene(path: &str) -> Result<String, Failure> {
     Ok(text)
 }
 
-fn run(args: &[String]) -> Result<String, Failure> {
+/// Run the command `args`, writing what it prints to `out`.
+fn run(args: &[String], out: &mut impl Write) -> Result<(), Failure> {
     let cmd = args.first().map(String::as_str);
     match cmd {
-        None | Some("--help") | Some("-h") | Some("help") => Ok(format!("{HELP}\n")),
+        None | Some("--help") | Some("-h") | Some("help") => print(out, |o| writeln!(o, "{HELP}")),
         Some("sample") | Some("validate") | Some("bvh") | Some("fit") => {
             let mut path = None;
             let mut length = None;
@@ -113,38 +122,38 @@ fn run(args: &[String]) -> Result<String, Failure> {
             let text = read_scene(&path)?;
             let scene = Scene::from_json_str(&text).map_err(|e| Failure::Input(e.to_string()))?;
             if cmd == Some("validate") {
-                return Ok("ok\n".into());
+                return print(out, |o| o.write_all(b"ok\n"));
             }
             if cmd == Some("fit") {
                 let fit = scene.fit(length).map_err(|e| Failure::Input(e.to_string()))?;
-                return Ok(format!("{}\n", fit.scene.to_json()));
+                return print(out, |o| writeln!(o, "{}", fit.scene.to_json()));
             }
             let sequence = Sequence::parse(&sequence).ok_or_else(|| {
                 Failure::Usage(format!("--sequence: unknown sequence '{sequence}' (use velocity or linear)"))
             })?;
             let solution = scene.solve().map_err(|e| Failure::Input(e.to_string()))?;
             if cmd == Some("bvh") {
-                Ok(solution.bvh_up(sequence, up))
+                print(out, |o| export::bvh::write(&solution, &BvhOptions { sequence, up }, o))
             } else if format == "csv" {
-                Ok(solution.to_csv())
+                print(out, |o| export::csv::write(&solution, o))
             } else {
-                Ok(format!("{}\n", solution.to_json()))
+                print(out, |o| export::json::write(&solution, o))
             }
         }
-        Some("gltf") => gltf(&args[1..]),
+        Some("gltf") => gltf(&args[1..], out),
         Some(other) => Err(Failure::Usage(format!("unknown command '{other}' (try velocurve --help)"))),
     }
 }
 
-/// `velocurve gltf SCENE.json [-o FILE] [--no-surfaces]`: writes the binary file itself (to FILE
-/// or standard output) and returns no text.
-fn gltf(args: &[String]) -> Result<String, Failure> {
-    let (mut path, mut out, mut options) = (None, None, GltfOptions::default());
+/// `velocurve gltf SCENE.json [-o FILE] [--no-surfaces]`: the binary file, to FILE or `out`
+/// (standard output).
+fn gltf(args: &[String], out: &mut impl Write) -> Result<(), Failure> {
+    let (mut path, mut file, mut options) = (None, None, GltfOptions::default());
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
             "-o" | "--output" => {
-                out =
+                file =
                     Some(it.next().cloned().ok_or_else(|| Failure::Usage(format!("{a} needs a file name")))?)
             }
             "--no-surfaces" => options.surfaces = false,
@@ -161,31 +170,29 @@ fn gltf(args: &[String]) -> Result<String, Failure> {
     let path = path.ok_or_else(|| Failure::Usage("missing SCENE.json (or '-' for stdin)".into()))?;
     let scene = Scene::from_json_str(&read_scene(&path)?).map_err(|e| Failure::Input(e.to_string()))?;
     let solution = scene.solve().map_err(|e| Failure::Input(e.to_string()))?;
-    let bytes = solution.gltf(&mut Mesher::default(), &options).map_err(|e| Failure::Input(e.to_string()))?;
-    match out {
+    let mut mesher = Mesher::default();
+    match file {
+        // The whole file first, so that a scene that cannot be exported leaves no file behind.
         Some(file) => {
+            let bytes = export::gltf::to_bytes(&solution, &options, &mut mesher)
+                .map_err(|e| Failure::Input(e.to_string()))?;
             std::fs::write(&file, &bytes).map_err(|e| Failure::Output(format!("cannot write {file}: {e}")))
         }
-        None => {
-            let mut o = std::io::stdout().lock();
-            o.write_all(&bytes)
-                .and_then(|_| o.flush())
-                .map_err(|e| Failure::Output(format!("standard output: {e}")))
-        }
-    }?;
-    Ok(String::new())
+        None => export::gltf::write(&solution, &options, &mut mesher, out)
+            .and_then(|()| out.flush().map_err(ExportError::Io))
+            .map_err(|e| match e {
+                ExportError::Scene(e) => Failure::Input(e.to_string()),
+                ExportError::Io(e) => Failure::Output(format!("standard output: {e}")),
+            }),
+    }
 }
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    match run(&args) {
-        Ok(text) => {
-            let mut out = std::io::stdout().lock();
-            if out.write_all(text.as_bytes()).and_then(|_| out.flush()).is_err() {
-                return ExitCode::from(1);
-            }
-            ExitCode::SUCCESS
-        }
+    let mut out = BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+    match run(&args, &mut out) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Closed) => ExitCode::from(1),
         Err(Failure::Usage(m)) | Err(Failure::Input(m)) => {
             eprintln!("velocurve: {m}");
             ExitCode::from(2)

@@ -135,7 +135,7 @@ fn bvh_end_site_follows_the_velocity_samples() {
     let out = run(&["bvh", FIXTURE], None);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
-    let bvh = velocurve_core::bvh::parse(&text).unwrap();
+    let bvh = velocurve_core::export::bvh::parse(&text).unwrap();
     assert_eq!(bvh.frames.len(), 49);
     assert!((bvh.frame_time - 1.0 / 24.0).abs() < 1e-12);
     let samples = run(&["sample", FIXTURE], None);

@@ -20,13 +20,13 @@
 //! | `mesh_64`, `mesh_128` | one surface (g) meshed at 64³ / 128³ cells ([`Mesher`]) |
 //! | `ik` | the arm solved for both sequences ([`solve_sequence`]) |
 //! | `full_64`, `full_96` | a full recompute after a parameter change, as the page's worker does it: parse and validate the scene, sample both sequences, the method-error readout, the arm for both, both surfaces meshed, the curve traced (`trace_scene`) |
-//! | `gltf` | the page's "Export glTF" of the paper's arm preset (`arm-24fps.json`, solved once beforehand): both surfaces meshed at its resolution (48), then the file written ([`Solution::gltf`]) |
+//! | `gltf` | the page's "Export glTF" of the paper's arm preset (`arm-24fps.json`, solved once beforehand): both surfaces meshed at its resolution (48), then the file written ([`gltf::write`]) |
 //! | `fit_second` | [`crate::topp::fit`] of a 10-unit loop ([`FIT_SCENE`]: an ellipse, cylinder ∩ tilted plane) with every second-order limit (speed, tangential, normal, \|p̈\|, per axis, joints) |
 //! | `fit_jerk` | the same with `jerk` as well (the third-order method) |
 
 use crate::curve::Curve;
+use crate::export::gltf::{self, GltfOptions};
 use crate::expr::{Expr, Jet2};
-use crate::gltf::GltfOptions;
 use crate::ik::{solve_sequence, ArmConfig, Target};
 use crate::mesh::Mesher;
 use crate::sampler::{
@@ -360,7 +360,7 @@ impl Bench {
 
     /// The arm preset's glTF file with surfaces, as `Bundle.gltf` makes it (meshes included).
     fn gltf(&mut self) -> Result<f64, Error> {
-        let bytes = self.export.gltf(&mut self.mesher, &GltfOptions::default())?;
+        let bytes = gltf::to_bytes(&self.export, &GltfOptions::default(), &mut self.mesher)?;
         Ok(bytes.len() as f64 + bytes.iter().step_by(97).map(|&b| b as f64).sum::<f64>())
     }
 

@@ -15,8 +15,8 @@
 //!   the fastest timing within limits (TOPP): [`topp`];
 //! - the exact-timing method and the "linear" sequence: [`sampler`];
 //! - whole-curve tracing for display: [`trace`]; surface meshes: [`mesh`];
-//! - the exports: BVH [`bvh`], binary glTF [`gltf`] (arm, curve, samples and surfaces);
-//! - the arm (section 2.4): analytic two-bone IK [`ik`], BVH export [`bvh`];
+//! - the exports, one writer per format: [`export`] (JSON, CSV, BVH, binary glTF);
+//! - the arm (section 2.4): analytic two-bone IK [`ik`], BVH export [`export::bvh`];
 //! - scene files: [`scene`]; the pipeline, one scene in, everything computed for it out:
 //!   [`solve`] (`Scene::solve` → [`Solution`]).
 //!
@@ -25,11 +25,10 @@
 /// Benchmark kernels, behind the `bench` feature (not in the page's or the CLI's build).
 #[cfg(feature = "bench")]
 pub mod bench;
-pub mod bvh;
 pub mod curve;
 pub mod error;
+pub mod export;
 pub mod expr;
-pub mod gltf;
 pub mod ik;
 pub mod kinematics;
 pub mod mesh;

@@ -55,9 +55,9 @@ pub use layouts::*;
 use convert::{js_error, to_js};
 use js_sys::{Float32Array, Float64Array, Uint32Array, Uint8Array};
 use std::rc::Rc;
-use velocurve_core::bvh::Up;
 #[cfg(feature = "gltf")]
-use velocurve_core::gltf::GltfOptions;
+use velocurve_core::export::GltfOptions;
+use velocurve_core::export::{self, BvhOptions, Up};
 use velocurve_core::sampler::taylor_terms;
 use velocurve_core::sampler::Sample;
 use velocurve_core::solve::Which;
@@ -373,7 +373,7 @@ impl Bundle {
 
     /// The arm's motion along `seq` as a BVH file (the text of `velocurve bvh`).
     pub fn bvh(&self, seq: Sequence) -> String {
-        self.sol.bvh(seq.into())
+        export::bvh::to_string(&self.sol, &BvhOptions { sequence: seq.into(), up: Up::Z })
     }
 
     /// The arm's motion along `seq` as BVH with options `{up: 'z' | 'y'}` (default `'z'`, the
@@ -386,7 +386,7 @@ impl Bundle {
                 Up::parse(&s).ok_or_else(|| JsError::new(&format!("up: expected 'z' or 'y', got '{s}'")))?
             }
         };
-        Ok(self.sol.bvh_up(seq.into(), up))
+        Ok(export::bvh::to_string(&self.sol, &BvhOptions { sequence: seq.into(), up }))
     }
 
     /// The scene as binary glTF 2.0 (the bytes of `velocurve gltf`), options `{surfaces: bool}`
@@ -396,14 +396,14 @@ impl Bundle {
     pub fn gltf(&self, options: JsValue) -> Result<Uint8Array, JsError> {
         let surfaces = js_sys::Reflect::get(&options, &"surfaces".into()).ok().and_then(|v| v.as_bool());
         let options = GltfOptions { surfaces: surfaces.unwrap_or(true) };
-        let bytes =
-            self.sol.gltf(&mut Mesher::default(), &options).map_err(|e| JsError::new(&e.to_string()))?;
+        let bytes = export::gltf::to_bytes(&self.sol, &options, &mut Mesher::default())
+            .map_err(|e| JsError::new(&e.to_string()))?;
         Ok(Uint8Array::from(&bytes[..]))
     }
 
     /// Both sequences as CSV (the text of `velocurve sample --format csv`).
     pub fn csv(&self) -> String {
-        self.sol.to_csv()
+        export::csv::to_string(&self.sol)
     }
 
     /// The kinematics of `seq`'s frames in the [`KinematicsField`] layout (computed on the

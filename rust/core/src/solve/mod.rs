@@ -21,10 +21,8 @@
 //! the solution's compiled surfaces.
 //!
 //! The CLI, the wasm layer and the benchmarks all call [`Scene::solve`] (or
-//! [`Scene::solve_reusing`]); one JSON writer and one CSV writer ([`Solution::to_json`],
-//! [`Solution::to_csv`]) serve the CLI and the page.
-
-mod output;
+//! [`Scene::solve_reusing`]); the writers of every format (JSON, CSV, BVH, glTF) read the
+//! solution in [`crate::export`], which the solve does not know.
 
 use crate::ik::{solve_sequence, ArmConfig, ArmPose, Target};
 use crate::kinematics::{sequence_kinematics, sequence_kinematics_iter, Kinematics};
@@ -356,11 +354,6 @@ impl Solution {
             Which::Q => &self.scene.curve().q,
         };
         mesher.mesh(s, self.scene.bounds, resolution)
-    }
-
-    /// The arm's motion along `seq` as a BVH file.
-    pub fn bvh(&self, seq: Sequence) -> String {
-        crate::bvh::write(&self.arm.config, self.poses(seq), self.scene.fps)
     }
 }
 

@@ -1,5 +1,5 @@
 use super::*;
-use crate::sampler::{compare, Timing};
+use crate::sampler::compare;
 use crate::surface::eval_counts;
 use glam::DVec3;
 
@@ -128,27 +128,4 @@ fn keys_and_trace_reuse() {
     let mut v2: serde_json::Value = serde_json::from_str(&text).unwrap();
     v2["method"] = serde_json::json!("taylor");
     assert_eq!(Scene::from_value(&v2).unwrap().mesh_key(), base.mesh_key());
-}
-
-/// The CSV writer: a header, then N + 1 velocity rows and N + 1 linear rows whose numbers are
-/// the samples' (parsed back).
-#[test]
-fn csv_rows_are_the_samples() {
-    let sol = Scene::from_json_str(&preset("sphere-plane")).unwrap().solve().unwrap();
-    let csv = sol.to_csv();
-    let lines: Vec<&str> = csv.lines().collect();
-    let n = sol.scene.timing().frames() + 1;
-    assert_eq!(lines.len(), 1 + 2 * n);
-    for (i, line) in lines[1..].iter().enumerate() {
-        let (name, smp) = if i < n {
-            ("velocity", &sol.sampling.velocity[i])
-        } else {
-            ("linear", &sol.sampling.linear[i - n])
-        };
-        let f: Vec<&str> = line.split(',').collect();
-        assert_eq!((f[0], f[1].parse::<usize>().unwrap()), (name, i % n));
-        let x: Vec<f64> = f[2..].iter().map(|x| x.parse().unwrap()).collect();
-        assert_eq!(x, vec![smp.t, smp.s, smp.v, smp.p.x, smp.p.y, smp.p.z, smp.residual]);
-    }
-    assert_eq!(Timing { fps: sol.scene.fps, duration: sol.scene.duration }, sol.scene.timing());
 }

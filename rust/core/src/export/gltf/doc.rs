@@ -10,10 +10,12 @@
 //! Why text and not `serde_json::Value`s or `gltf-json`: the page's wasm size, measured (see the
 //! module docs of [`super`]).
 
+use crate::export::ExportError;
 use crate::Error;
 #[cfg(test)]
 use serde_json::Value;
-use std::fmt::{Display, Write};
+use std::fmt::{Display, Write as _};
+use std::io::Write;
 
 /// glTF's component types (the OpenGL enums).
 const BYTE: u32 = 5120;
@@ -268,8 +270,8 @@ impl Doc {
 
     /// The binary glTF (GLB) file of the document whose other top-level members (asset,
     /// scenes, …) are `top` — header, JSON chunk padded with spaces, BIN chunk padded with zeros,
-    /// as glTF 2.0 section 4.4 specifies.
-    pub fn glb(mut self, top: Obj) -> Result<Vec<u8>, Error> {
+    /// as glTF 2.0 section 4.4 specifies, written to `out`.
+    pub fn glb(mut self, top: Obj, out: &mut impl Write) -> Result<(), ExportError> {
         self.bin.resize(self.bin.len().next_multiple_of(4), 0);
         let mut top = top;
         for (key, list) in [
@@ -294,19 +296,18 @@ impl Doc {
         let total = u32::try_from(total).map_err(|_| {
             Error::new(format!("glTF: the file would be {total} bytes, more than GLB's 4 GiB"))
         })?;
-        let mut out = Vec::with_capacity(total as usize);
-        out.extend_from_slice(b"glTF");
-        out.extend_from_slice(&2u32.to_le_bytes());
-        out.extend_from_slice(&total.to_le_bytes());
-        out.extend_from_slice(&(text.len() as u32).to_le_bytes());
-        out.extend_from_slice(b"JSON");
-        out.extend_from_slice(&text);
+        out.write_all(b"glTF")?;
+        out.write_all(&2u32.to_le_bytes())?;
+        out.write_all(&total.to_le_bytes())?;
+        out.write_all(&(text.len() as u32).to_le_bytes())?;
+        out.write_all(b"JSON")?;
+        out.write_all(&text)?;
         if !self.bin.is_empty() {
-            out.extend_from_slice(&(self.bin.len() as u32).to_le_bytes());
-            out.extend_from_slice(b"BIN\0");
-            out.extend_from_slice(&self.bin);
+            out.write_all(&(self.bin.len() as u32).to_le_bytes())?;
+            out.write_all(b"BIN\0")?;
+            out.write_all(&self.bin)?;
         }
-        Ok(out)
+        Ok(())
     }
 }
 

@@ -42,7 +42,7 @@ fn reads_back_with_names_times_and_the_hand_on_every_sample() {
     let mut worst = 0.0f32;
     for name in ["arm-24fps", "viviani", "sphere-plane"] {
         let sol = preset(name);
-        let bytes = sol.gltf(&mut Mesher::default(), &GltfOptions::default()).unwrap();
+        let bytes = to_bytes(&sol, &GltfOptions::default(), &mut Mesher::default()).unwrap();
         // The gltf crate does not know KHR_mesh_quantization (the surfaces), so skip its check of
         // extensionsRequired; everything read here is f32.
         let g = Gltf::from_slice_without_validation(&bytes).unwrap();
@@ -141,7 +141,7 @@ fn dequantise(acc: &gltf_reader::Accessor, blob: &[u8]) -> Vec<[f32; 3]> {
 fn surfaces_dequantise_to_the_meshes_and_can_be_left_out() {
     let sol = preset("arm-24fps");
     let mut mesher = Mesher::default();
-    let bytes = sol.gltf(&mut mesher, &GltfOptions::default()).unwrap();
+    let bytes = to_bytes(&sol, &GltfOptions::default(), &mut mesher).unwrap();
     let g = Gltf::from_slice_without_validation(&bytes).unwrap();
     let blob = g.blob.as_deref().unwrap();
     let scene = g.document.default_scene().unwrap();
@@ -175,7 +175,7 @@ fn surfaces_dequantise_to_the_meshes_and_can_be_left_out() {
         assert_eq!(idx, want.indices);
         eprintln!("{name}: {} vertices, position error {pe:e} (step {step:e}), normal error {:.3}°, length error {le:e}", pos.len(), ne.to_degrees());
     }
-    let bare = sol.gltf(&mut mesher, &GltfOptions { surfaces: false }).unwrap();
+    let bare = to_bytes(&sol, &GltfOptions { surfaces: false }, &mut mesher).unwrap();
     let g = Gltf::from_slice(&bare).expect("valid without extensions");
     assert!(g.document.nodes().all(|n| !n.name().unwrap_or("").starts_with("surface")));
     assert!(g.document.extensions_required().next().is_none());
@@ -185,7 +185,7 @@ fn surfaces_dequantise_to_the_meshes_and_can_be_left_out() {
 #[test]
 fn glb_container_is_well_formed() {
     let sol = preset("sphere-plane");
-    let bytes = sol.gltf(&mut Mesher::default(), &GltfOptions { surfaces: false }).unwrap();
+    let bytes = to_bytes(&sol, &GltfOptions { surfaces: false }, &mut Mesher::default()).unwrap();
     let u32_at = |i: usize| u32::from_le_bytes(bytes[i..i + 4].try_into().unwrap()) as usize;
     assert_eq!(&bytes[0..4], b"glTF");
     assert_eq!(u32_at(4), 2);

@@ -1,7 +1,7 @@
 //! Binary glTF 2.0 (`.glb`) export of a solved scene: the animated arm of both sequences, the
 //! curve, the samples and the two surfaces, in one file that three.js, Blender,
-//! `<model-viewer>` and any engine open. One writer, [`Solution::gltf`], serves `velocurve gltf`
-//! and the page's "Export glTF" (`Bundle.gltf` in the wasm layer).
+//! `<model-viewer>` and any engine open. One writer, [`write()`], serves `velocurve gltf` and the
+//! page's "Export glTF" (`Bundle.gltf` in the wasm layer, through [`to_bytes`]).
 //!
 //! # What is in the file
 //! ```text
@@ -74,12 +74,13 @@ mod doc;
 #[cfg(test)]
 mod tests;
 
-use crate::bvh::Up;
+use super::{ExportError, Up};
 use crate::mesh::{Mesh, Mesher};
 use crate::solve::{Sequence, Solution, Which};
 use crate::Error;
 use doc::{array, push, Doc, Obj, ARRAY_BUFFER};
 use glam::{DQuat, DVec3};
+use std::io::Write;
 
 /// The extension that allows the surfaces' `i16` positions and `i8` normals.
 const QUANTIZATION: &str = "KHR_mesh_quantization";
@@ -109,20 +110,40 @@ impl Default for GltfOptions {
     }
 }
 
-impl Solution {
-    /// The scene as a binary glTF 2.0 file (see the module docs); meshes the surfaces with
-    /// `mesher` when `options.surfaces`.
-    pub fn gltf(&self, mesher: &mut Mesher, options: &GltfOptions) -> Result<Vec<u8>, Error> {
-        let meshes = match options.surfaces {
-            true => Some([self.mesh(mesher, Which::G)?, self.mesh(mesher, Which::Q)?]),
-            false => None,
-        };
-        write(self, meshes.as_ref())
-    }
+/// The scene `sol` as a binary glTF 2.0 file (see the module docs) to `out`; meshes the surfaces
+/// with `mesher` when `options.surfaces`. Fails when a surface does not mesh or the file would
+/// pass GLB's 4 GiB ([`ExportError::Scene`]), or when `out` fails ([`ExportError::Io`]).
+pub fn write(
+    sol: &Solution,
+    options: &GltfOptions,
+    mesher: &mut Mesher,
+    out: &mut impl Write,
+) -> Result<(), ExportError> {
+    let meshes = match options.surfaces {
+        true => Some([sol.mesh(mesher, Which::G)?, sol.mesh(mesher, Which::Q)?]),
+        false => None,
+    };
+    write_meshes(sol, meshes.as_ref(), out)
 }
 
-/// The glTF file of `sol`, with `surfaces` (g, q) as meshes when given.
-pub fn write(sol: &Solution, surfaces: Option<&[Mesh; 2]>) -> Result<Vec<u8>, Error> {
+/// [`write()`] into a byte vector (`Bundle.gltf` in the wasm layer).
+pub fn to_bytes(sol: &Solution, options: &GltfOptions, mesher: &mut Mesher) -> Result<Vec<u8>, Error> {
+    let mut out = Vec::new();
+    write(sol, options, mesher, &mut out).map_err(|e| match e {
+        ExportError::Scene(e) => e,
+        // Writing into a Vec cannot fail.
+        ExportError::Io(e) => Error::new(format!("glTF: {e}")),
+    })?;
+    Ok(out)
+}
+
+/// The glTF file of `sol` to `out`, with `surfaces` (g, q) as meshes when given (the meshes
+/// [`write()`] makes, or ones the caller kept).
+pub fn write_meshes(
+    sol: &Solution,
+    surfaces: Option<&[Mesh; 2]>,
+    out: &mut impl Write,
+) -> Result<(), ExportError> {
     let up = Up::Y;
     let mut d = Doc::default();
     let mut top: Vec<String> = Vec::new();
@@ -206,7 +227,7 @@ pub fn write(sol: &Solution, surfaces: Option<&[Mesh; 2]>) -> Result<Vec<u8>, Er
         let ext = format!("[\"{QUANTIZATION}\"]");
         root = root.raw("extensionsUsed", &ext).raw("extensionsRequired", &ext);
     }
-    d.glb(root.num("scene", 0).raw("scenes", &array(&[scene.done()])))
+    d.glb(root.num("scene", 0).raw("scenes", &array(&[scene.done()])), out)
 }
 
 /// x y z triples of `points`, as `f32`.
