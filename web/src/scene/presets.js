@@ -1,6 +1,6 @@
 // The preset scenes: the scene files of tests/fixtures/presets/ (shared with the CLI and the
 // tests), bundled at build time. A scene file has no name field, so labels live here.
-const files = import.meta.glob('../../tests/fixtures/presets/*.json', { eager: true, import: 'default' });
+const files = import.meta.glob('../../../tests/fixtures/presets/*.json', { eager: true, import: 'default' });
 
 const LABELS = {
   'sphere-plane': 'Sphere ∩ plane (circle)',
