@@ -14,7 +14,7 @@
 //   --kernel a,b                  only these kernels (for experiments; implies --no-page)
 //
 // 1. native: the release bench binary (rust/cli/examples/bench.rs) on the kernels of
-//    rust/core/src/bench.rs;
+//    rust/bench/src/lib.rs (the velocurve-bench crate);
 // 2. wasm: the same kernels in headless Chromium (BenchKernels of rust/wasm/src/bench.rs, built
 //    into web/pkg by scripts/setup.sh), timed with performance.now() in bench/page.mjs;
 // 3. JS: the plain-JavaScript baseline (bench/baseline/) on the same scene, in the same session;

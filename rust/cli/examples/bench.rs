@@ -1,4 +1,4 @@
-//! Native timings of the benchmark kernels (`velocurve_core::bench`), the same kernels the
+//! Native timings of the benchmark kernels (`velocurve_bench`, `rust/bench`), the same kernels the
 //! browser benchmark runs as wasm. `npm run bench` runs this and the browser side in one go.
 //!
 //! ```sh
@@ -13,7 +13,7 @@
 //! `inner`, is the time of one run; divided by the kernel's count, the time per unit.
 
 use std::time::Instant;
-use velocurve_core::bench::{Bench, Sizes};
+use velocurve_bench::{Bench, Sizes};
 
 struct Opts {
     json: bool,

@@ -22,9 +22,6 @@
 //!
 //! Everything is `f64` on glam's `DVec3`; errors are [`Error`] values with one-line messages.
 
-/// Benchmark kernels, behind the `bench` feature (not in the page's or the CLI's build).
-#[cfg(feature = "bench")]
-pub mod bench;
 pub mod curve;
 pub mod error;
 pub mod export;

@@ -1,9 +1,9 @@
-//! Benchmark exports: the kernels of `velocurve_core::bench`, run N times per call, so that
+//! Benchmark exports: the kernels of `velocurve_bench` (`rust/bench`), run N times per call, so that
 //! `bench/page.mjs` can time them with `performance.now()` against the same kernels run
 //! natively. Not used by the app (the page never constructs a [`BenchKernels`]).
 
 use js_sys::{Float64Array, Uint32Array};
-use velocurve_core::bench::{Bench, Sizes};
+use velocurve_bench::{Bench, Sizes};
 use wasm_bindgen::prelude::*;
 
 /// The prepared kernels (scene, curve, targets, buffers). Call `free()` when done.

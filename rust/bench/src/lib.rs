@@ -1,8 +1,13 @@
+//! # velocurve-bench
+//!
 //! Benchmark kernels: the work the page asks of the core, cut into pieces that can be timed.
 //!
-//! The same kernels run natively (`cargo run --release -p velocurve-cli --example bench`) and
-//! in the browser through the wasm layer, so the two measure the same code; `bench/run.mjs`
-//! times both and a plain-JavaScript baseline in one run (see `bench/README.md`).
+//! The same kernels run natively (`cargo run --release -p velocurve-cli --features bench
+//! --example bench`, `rust/cli/examples/bench.rs`) and in the browser through the wasm layer
+//! (`BenchKernels`, `rust/wasm/src/bench.rs`, feature `bench`), so the two measure the same code;
+//! `bench/run.mjs` times both and a plain-JavaScript baseline in one run (see `bench/README.md`).
+//! They live in this crate of their own, apart from the core they time: only those two builds,
+//! each behind its `bench` feature, depend on it.
 //!
 //! Every kernel works on one scene, [`scene_json`]: the torus preset cut by a tilted plane,
 //! 240 frames (60 fps, 4 s). [`Bench::run`] runs a kernel once and returns a checksum (a finite
@@ -16,28 +21,28 @@
 //! | `expr_jet2` | g, ∇g and the Hessian at the same points ([`Expr::eval_jet2`]) |
 //! | `sample_exact` | the exact velocity sequence: arc length s(tₙ) per frame ([`Marcher`]) |
 //! | `sample_linear` | the linear sequence: equal arc-length steps ([`Marcher`]) |
-//! | `sample_taylor` | eq. (10) per frame, as [`crate::sampler`] does for `taylor` |
+//! | `sample_taylor` | eq. (10) per frame, as [`velocurve_core::sampler`] does for `taylor` |
 //! | `mesh_64`, `mesh_128` | one surface (g) meshed at 64³ / 128³ cells ([`Mesher`]) |
 //! | `ik` | the arm solved for both sequences ([`solve_sequence`]) |
 //! | `full_64`, `full_96` | a full recompute after a parameter change, as the page's worker does it: parse and validate the scene, sample both sequences, the method-error readout, the arm for both, both surfaces meshed, the curve traced (`trace_scene`) |
 //! | `gltf` | the page's "Export glTF" of the paper's arm preset (`arm-24fps.json`, solved once beforehand): both surfaces meshed at its resolution (48), then the file written ([`gltf::write`]) |
-//! | `fit_second` | [`crate::topp::fit`] of a 10-unit loop ([`FIT_SCENE`]: an ellipse, cylinder ∩ tilted plane) with every second-order limit (speed, tangential, normal, \|p̈\|, per axis, joints) |
+//! | `fit_second` | [`topp::fit`] of a 10-unit loop ([`FIT_SCENE`]: an ellipse, cylinder ∩ tilted plane) with every second-order limit (speed, tangential, normal, \|p̈\|, per axis, joints) |
 //! | `fit_jerk` | the same with `jerk` as well (the third-order method) |
 
-use crate::curve::Curve;
-use crate::export::gltf::{self, GltfOptions};
-use crate::expr::{Expr, Jet2};
-use crate::ik::{solve_sequence, ArmConfig, Target};
-use crate::mesh::Mesher;
-use crate::sampler::{
-    linear_targets, march_to, taylor, velocity_targets, FrameTarget, MarchState, Marcher, Sample,
-};
-use crate::scene::Scene;
-use crate::solve::{Solution, Which};
-use crate::topp::FitOptions;
-use crate::Error;
 use glam::DVec3;
 use serde_json::json;
+use velocurve_core::curve::Curve;
+use velocurve_core::export::gltf::{self, GltfOptions};
+use velocurve_core::expr::{Expr, Jet2};
+use velocurve_core::ik::{solve_sequence, ArmConfig, Target};
+use velocurve_core::mesh::Mesher;
+use velocurve_core::sampler::{
+    linear_targets, march_to, taylor, velocity_targets, FrameTarget, MarchState, Marcher, Sample,
+};
+use velocurve_core::scene::Scene;
+use velocurve_core::solve::{Solution, Which};
+use velocurve_core::topp::{self, FitOptions};
+use velocurve_core::Error;
 
 /// The torus preset, the benchmark's scene.
 const TORUS: &str = include_str!("../../../tests/fixtures/presets/torus-plane.json");
@@ -99,7 +104,7 @@ impl Sizes {
         full: [64, 96],
         fps: 60.0,
         duration: 4.0,
-        fit: FitOptions { intervals: crate::topp::DEFAULT_INTERVALS, steps: crate::topp::jerk::STEPS },
+        fit: FitOptions { intervals: topp::DEFAULT_INTERVALS, steps: topp::jerk::STEPS },
     };
     /// Tiny sizes for the smoke test (every kernel runs, in milliseconds).
     pub const SMOKE: Sizes = Sizes {
@@ -347,7 +352,7 @@ impl Bench {
 
     /// Fit [`FIT_SCENE`] (`which` 1: with jerk); the checksum is the duration plus the knots.
     fn fit(&self, which: usize) -> Result<f64, Error> {
-        let f = crate::topp::fit(&self.fit_scenes[which], None, &self.sizes.fit)?;
+        let f = topp::fit(&self.fit_scenes[which], None, &self.sizes.fit)?;
         Ok(f.duration + f.scene.speed.knots().iter().map(|k| k.t + k.v).sum::<f64>())
     }
 
