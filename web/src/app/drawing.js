@@ -1,9 +1,9 @@
-// What main.js needs to draw a bundle, apart from the page's parts it composes: running the
-// drawing in stages (no long task), and the pure functions of a bundle that say what to show —
-// the status line, the box warning, the markers' size, the points the camera frames.
+// Drawing a bundle apart from the parts the page composes: running the drawing in stages (no
+// long task), and the pure functions of a view model that say what to show — the markers' size
+// and stages, the points the camera frames.
 import * as THREE from 'three';
 import { layout } from '../compute/layout.js';
-import { countUnreached, records, unreachedMask } from '../compute/records.js';
+import { records, unreachedMask } from '../compute/records.js';
 
 /** A stage starts in a task of its own once the stages before it in this task took `sliceMs`:
  * a task then holds at most that and one stage. SLICE_MS for most bundles, whose stages take a
@@ -35,52 +35,6 @@ export async function runInSlices(stages, superseded, sliceMs = SLICE_MS) {
     stage();
   }
   return true;
-}
-
-/** The status line: samples, method, arc length, singular passages, the arm's reach. */
-export function statusText(b) {
-  const S = layout.singular;
-  const n = b.singular.length / S.Stride;
-  const parts = [];
-  for (let i = 0; i < n; i++) {
-    const r = b.singular.subarray(i * S.Stride, (i + 1) * S.Stride);
-    const at = `(${[r[S.P], r[S.P + 1], r[S.P + 2]].map((x) => +x.toFixed(3)).join(', ')})`;
-    parts.push(
-      r[S.Crossing] > 0.5
-        ? `singular point ${at} crossed ${r[S.Crossings]}×`
-        : `near-singular passage ${at} (σ = ${r[S.Sigma].toPrecision(2)}) followed round`,
-    );
-  }
-  const missV = countUnreached(b.velocity.arm);
-  const missL = countUnreached(b.linear.arm);
-  const armText = !b.velocity.arm
-    ? ''
-    : missV || missL
-      ? ` · arm: ${missV} velocity and ${missL} linear targets out of reach (red)`
-      : ' · arm: every target reached';
-  return (
-    `${b.count} samples per sequence · method ${b.methodLabel ?? b.method} · arc length ${b.length.toFixed(4)}` +
-    parts.map((p) => ` · ${p}`).join('') +
-    armText
-  );
-}
-
-/** What to say when samples lie outside the box (or an automatic box hit its size limit); ''
- * when all is well. */
-export function boxWarningText(b) {
-  const [x0, y0, z0, x1, y1, z1] = b.bounds;
-  const eps = 1e-9 * b.radius;
-  let out = 0;
-  for (const p of [b.velocity.positions, b.linear.positions]) {
-    for (let i = 0; i + 2 < p.length; i += 3) {
-      const x = p[i];
-      const y = p[i + 1];
-      const z = p[i + 2];
-      if (x < x0 - eps || x > x1 + eps || y < y0 - eps || y > y1 + eps || z < z0 - eps || z > z1 + eps) out++;
-    }
-  }
-  if (out) return `${out} samples lie outside the box: tick Box → Auto, or make the box larger.`;
-  return b.boundsClipped ? 'The curve leaves the box: the automatic box stopped at its size limit.' : '';
 }
 
 /** The markers' radius: 0.4 of the linear step across (gaps stay visible), within sane bounds

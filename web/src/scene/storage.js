@@ -80,7 +80,7 @@ export function writeHash(scene, view = null) {
 const TAB_KEY = 'velocurve:tab';
 const TAB_LINKS = 4;
 function readTab() {
-  if (!storage) return { links: [] };
+  if (!where.storage) return { links: [] };
   try {
     const v = JSON.parse(sessionStorage.getItem(TAB_KEY) ?? 'null');
     return v && typeof v === 'object' && Array.isArray(v.links) ? v : { links: [] };
@@ -89,7 +89,7 @@ function readTab() {
   }
 }
 function writeTab(v) {
-  if (!storage) return;
+  if (!where.storage) return;
   try {
     sessionStorage.setItem(TAB_KEY, JSON.stringify(v));
   } catch {
@@ -118,13 +118,13 @@ export function newestOfTab(hash = location.hash) {
 }
 
 /** False in embed mode: an embedded page neither reads nor writes this browser's saved scene. */
-let storage = true;
+const where = { storage: true };
 export function setStorage(on) {
-  storage = on;
+  where.storage = on;
 }
 
 function readStore() {
-  if (!storage) return {};
+  if (!where.storage) return {};
   try {
     const v = JSON.parse(localStorage.getItem(KEY) ?? 'null');
     return v && typeof v === 'object' ? v : {};
@@ -134,7 +134,7 @@ function readStore() {
 }
 
 function writeStore(v) {
-  if (!storage) return;
+  if (!where.storage) return;
   try {
     localStorage.setItem(KEY, JSON.stringify(v));
   } catch {
