@@ -41,6 +41,7 @@ use velocurve_core::sampler::{
 };
 use velocurve_core::scene::Scene;
 use velocurve_core::solve::{Solution, Which};
+use velocurve_core::surface::EvalCounts;
 use velocurve_core::topp::{self, FitOptions};
 use velocurve_core::Error;
 
@@ -179,7 +180,7 @@ impl Bench {
             }
         }
 
-        let m = Marcher::new(&curve, scene.max_step());
+        let mut m = Marcher::new(&curve, scene.max_step());
         let start = m.start(scene.start, scene.reverse)?;
         let vel_targets = velocity_targets(&scene.speed, scene.timing());
         let length = scene.speed.s(scene.duration) - scene.speed.s(0.0);
@@ -330,7 +331,15 @@ impl Bench {
 
     /// eq. (10) per frame: the sampler's `taylor` method ([`taylor`]).
     fn sample_taylor(&self) -> Result<f64, Error> {
-        Ok(Self::checksum(&taylor(&self.curve, self.start, &self.vel_targets, self.scene.fps, false)?))
+        let mut counts = EvalCounts::default();
+        Ok(Self::checksum(&taylor(
+            &self.curve,
+            self.start,
+            &self.vel_targets,
+            self.scene.fps,
+            false,
+            &mut counts,
+        )?))
     }
 
     fn mesh(&mut self, resolution: u32) -> Result<f64, Error> {

@@ -2,7 +2,7 @@
 //! curvature vector c (eq. 5); projection of points onto the curve (Gauss–Newton); and the
 //! "plane section" solve used by the exact sampler.
 
-use crate::surface::{Jet, Surface};
+use crate::surface::{EvalCounts, Jet, Surface};
 use crate::Error;
 use glam::DVec3;
 
@@ -115,11 +115,19 @@ impl Curve {
         Curve { g, q }
     }
 
-    /// The full frame at `p` (needs Hessians): eqs. (3) and (5).
+    /// The full frame at `p` (needs Hessians): eqs. (3) and (5). Not counted: the pipeline
+    /// evaluates its frames with [`Curve::frame_counted`].
     pub fn frame(&self, p: DVec3) -> Frame {
         let gj = self.g.jet(p);
         let qj = self.q.jet(p);
         frame_from_jets(p, &gj, &qj)
+    }
+
+    /// [`Curve::frame`], counted: two Hessian evaluations (g's and q's) added to `counts`.
+    #[inline]
+    pub fn frame_counted(&self, p: DVec3, counts: &mut EvalCounts) -> Frame {
+        counts.hessians += 2;
+        self.frame(p)
     }
 
     /// g, q, ∇g, ∇q at `p` (no Hessians).

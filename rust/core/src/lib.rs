@@ -50,4 +50,4 @@ pub use sampler::{Method, MethodErrors, Sample, Sampling, SingularPoint};
 pub use scene::Scene;
 pub use solve::{Sequence, Solution};
 pub use speed::{Interp, Knot, SpeedProfile};
-pub use surface::Surface;
+pub use surface::{EvalCounts, Surface};

@@ -3,33 +3,26 @@
 
 use crate::expr::{Expr, ExprError, Jet1, Jet2};
 use glam::{DMat3, DVec3};
-use std::cell::{Cell, RefCell};
+use std::cell::RefCell;
 
-/// How much work this thread's surfaces have done: compilations of text ([`Surface::parse`]) and
-/// Hessian evaluations ([`Surface::jet`]). Read by the pipeline's statistics
-/// ([`crate::solve::SolveStats`]) and by the tests that count them; counting is a thread-local
-/// add, negligible beside an evaluation.
+/// Work done on surfaces, counted by whoever does it and passed down explicitly: compilations of
+/// text ([`Surface::parse`], counted by the scene parser, `Scene::from_value_counted`) and
+/// Hessian evaluations ([`Surface::jet`], two per curve frame, counted by
+/// [`crate::curve::Curve::frame_counted`]). The pipeline passes one through the solve
+/// (`Scene::solve_counted`: the sampler, its marches, the display trace) for its statistics
+/// ([`crate::solve::SolveStats`]); the tests read the same counts.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct EvalCounts {
     pub compiles: u64,
     pub hessians: u64,
 }
 
-thread_local! {
-    static COUNTS: Cell<EvalCounts> = const { Cell::new(EvalCounts { compiles: 0, hessians: 0 }) };
-}
-
-/// The counts of this thread so far (take differences around the work to measure).
-pub fn eval_counts() -> EvalCounts {
-    COUNTS.with(Cell::get)
-}
-
-fn count(f: impl FnOnce(&mut EvalCounts)) {
-    COUNTS.with(|c| {
-        let mut v = c.get();
-        f(&mut v);
-        c.set(v);
-    });
+impl EvalCounts {
+    /// Add `other`'s counts to these.
+    pub fn add(&mut self, other: EvalCounts) {
+        self.compiles += other.compiles;
+        self.hessians += other.hessians;
+    }
 }
 
 /// Value, gradient and Hessian of a surface function at a point.
@@ -70,9 +63,8 @@ impl Surface {
         }
     }
 
-    /// Parse `text` with the given parameters.
+    /// Parse `text` with the given parameters: one compilation.
     pub fn parse(text: &str, params: &[(&str, f64)]) -> Result<Surface, ExprError> {
-        count(|c| c.compiles += 1);
         Ok(Surface::new(Expr::parse(text, params)?))
     }
 
@@ -99,10 +91,9 @@ impl Surface {
         (j.v, DVec3::from_array(j.g))
     }
 
-    /// f(p), ∇f(p) and the Hessian of f at p.
+    /// f(p), ∇f(p) and the Hessian of f at p: one Hessian evaluation.
     #[inline]
     pub fn jet(&self, p: DVec3) -> Jet {
-        count(|c| c.hessians += 1);
         let j = self.expr.eval_jet2(p.to_array(), &mut self.r2.borrow_mut());
         let h = j.hessian();
         Jet {

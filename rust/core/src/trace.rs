@@ -21,6 +21,7 @@
 
 use crate::curve::Curve;
 use crate::sampler::SIGMA_CROSSING;
+use crate::surface::EvalCounts;
 use crate::Error;
 use glam::DVec3;
 
@@ -42,8 +43,15 @@ fn inside(p: DVec3, b: &[DVec3; 2], margin: f64) -> bool {
 }
 
 /// Trace one direction from `p0` along `t0`. Returns the points (without `p0`) and whether
-/// the trace closed.
-fn trace_dir(curve: &Curve, p0: DVec3, t0: DVec3, bounds: &[DVec3; 2], tol: f64) -> (Vec<DVec3>, bool) {
+/// the trace closed; one frame (two Hessians, counted in `counts`) per point.
+fn trace_dir(
+    curve: &Curve,
+    p0: DVec3,
+    t0: DVec3,
+    bounds: &[DVec3; 2],
+    tol: f64,
+    counts: &mut EvalCounts,
+) -> (Vec<DVec3>, bool) {
     let diag = (bounds[1] - bounds[0]).length();
     let h_max = diag / 60.0;
     let mut pts = Vec::new();
@@ -51,7 +59,7 @@ fn trace_dir(curve: &Curve, p0: DVec3, t0: DVec3, bounds: &[DVec3; 2], tol: f64)
     let mut t = t0;
     let mut travelled = 0.0;
     while pts.len() < MAX_POINTS {
-        let f = curve.frame(p);
+        let f = curve.frame_counted(p, counts);
         let kappa = f.c.length();
         let mut h = if kappa > 0.0 { (8.0 * tol / kappa).sqrt().min(h_max) } else { h_max };
         // eq. (3)'s k at p is raw·t.
@@ -120,19 +128,30 @@ pub fn trace_component(
     bounds: &[DVec3; 2],
     tol: f64,
 ) -> Result<Polyline, Error> {
+    component(curve, start, bounds, tol, &mut EvalCounts::default())
+}
+
+/// [`trace_component`], counting its frames' Hessian evaluations in `counts`.
+fn component(
+    curve: &Curve,
+    start: DVec3,
+    bounds: &[DVec3; 2],
+    tol: f64,
+    counts: &mut EvalCounts,
+) -> Result<Polyline, Error> {
     let p0 = curve.project(start)?.p;
     let (k, sigma) = curve.tangent(p0);
     if !(sigma > 1e-9) {
         return Err(Error::new("cannot trace from a singular point"));
     }
     let t0 = k.normalize();
-    let (fwd, closed) = trace_dir(curve, p0, t0, bounds, tol);
+    let (fwd, closed) = trace_dir(curve, p0, t0, bounds, tol, counts);
     if closed {
         let mut points = vec![p0];
         points.extend(fwd);
         return Ok(Polyline { points, closed: true });
     }
-    let (back, _) = trace_dir(curve, p0, -t0, bounds, tol);
+    let (back, _) = trace_dir(curve, p0, -t0, bounds, tol, counts);
     let mut points: Vec<DVec3> = back.into_iter().rev().collect();
     points.push(p0);
     points.extend(fwd);
@@ -148,9 +167,20 @@ pub const TRACE_GRID: u32 = 20;
 /// active one), then every other component inside `bounds`, with chord tolerance
 /// [`TRACE_TOL`] × the box diagonal.
 pub fn trace_scene(curve: &Curve, bounds: &[DVec3; 2], start: DVec3) -> Result<Vec<Polyline>, Error> {
+    trace_scene_counted(curve, bounds, start, &mut EvalCounts::default())
+}
+
+/// [`trace_scene`], adding the Hessian evaluations of its frames (two per traced point) to
+/// `counts`.
+pub fn trace_scene_counted(
+    curve: &Curve,
+    bounds: &[DVec3; 2],
+    start: DVec3,
+    counts: &mut EvalCounts,
+) -> Result<Vec<Polyline>, Error> {
     let tol = TRACE_TOL * (bounds[1] - bounds[0]).length();
-    let active = trace_component(curve, start, bounds, tol)?;
-    Ok(trace_all(curve, bounds, TRACE_GRID, tol, vec![active]))
+    let active = component(curve, start, bounds, tol, counts)?;
+    Ok(all(curve, bounds, TRACE_GRID, tol, vec![active], counts))
 }
 
 /// Every component of the curve inside `bounds`, seeded from a `grid`³ lattice of cells, after
@@ -163,6 +193,18 @@ pub fn trace_all(
     grid: u32,
     tol: f64,
     known: Vec<Polyline>,
+) -> Vec<Polyline> {
+    all(curve, bounds, grid, tol, known, &mut EvalCounts::default())
+}
+
+/// [`trace_all`], counting its frames' Hessian evaluations in `counts`.
+fn all(
+    curve: &Curve,
+    bounds: &[DVec3; 2],
+    grid: u32,
+    tol: f64,
+    known: Vec<Polyline>,
+    counts: &mut EvalCounts,
 ) -> Vec<Polyline> {
     let n = grid.clamp(2, 64) as usize;
     let step = (bounds[1] - bounds[0]) / n as f64;
@@ -212,7 +254,7 @@ pub fn trace_all(
                 if near {
                     continue;
                 }
-                if let Ok(pl) = trace_component(curve, pr.p, bounds, tol) {
+                if let Ok(pl) = component(curve, pr.p, bounds, tol, counts) {
                     if pl.points.len() >= 2 {
                         out.push(pl);
                     }

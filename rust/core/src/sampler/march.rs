@@ -57,6 +57,7 @@
 use super::quad::{arc, rule_points, substep, Seen};
 use super::SingularPoint;
 use crate::curve::{fmt_num, fmt_point, Curve, Frame};
+use crate::surface::EvalCounts;
 use crate::Error;
 use glam::DVec3;
 
@@ -106,17 +107,27 @@ pub struct Marcher<'a> {
     pub substeps: usize,
     /// Substeps rejected by the substep control (no Hessian evaluated).
     pub rejected: usize,
+    /// The Hessian evaluations of the frames evaluated so far (the start's, then one frame per
+    /// accepted substep), for the pipeline's statistics.
+    pub counts: EvalCounts,
 }
 
 impl<'a> Marcher<'a> {
     pub fn new(curve: &'a Curve, max_step: f64) -> Marcher<'a> {
-        Marcher { curve, max_step, singular: Vec::new(), substeps: 0, rejected: 0 }
+        Marcher {
+            curve,
+            max_step,
+            singular: Vec::new(),
+            substeps: 0,
+            rejected: 0,
+            counts: EvalCounts::default(),
+        }
     }
 
     /// Start on the curve: project `p0`, check it is regular, orient along k (or against it).
-    pub fn start(&self, p0: DVec3, reverse: bool) -> Result<MarchState, Error> {
+    pub fn start(&mut self, p0: DVec3, reverse: bool) -> Result<MarchState, Error> {
         let pr = self.curve.project(p0).map_err(|e| Error::at("start", e))?;
-        let f = self.curve.frame(pr.p);
+        let f = self.curve.frame_counted(pr.p, &mut self.counts);
         if !(f.sigma > 1e-7) {
             return Err(Error::at(
                 "start",
@@ -213,7 +224,7 @@ impl<'a> Marcher<'a> {
             let n_new = raw_sign_after * kb;
             st.orient = raw_sign_after * dir;
             st.p = pb;
-            st.frame = self.curve.frame(pb);
+            st.frame = self.curve.frame_counted(pb, &mut self.counts);
             self.substeps += 1;
             if let Some(at) = crossing {
                 self.record(at, pa, n, frame.c, s_at_a, dir, true);

@@ -25,6 +25,7 @@ pub use march::{MarchState, Marcher, MAX_SUBSTEPS, SIGMA_CROSSING, SIGMA_NEAR};
 
 use crate::curve::{fmt_num, fmt_point, Curve, Frame, SINGULAR_SIGMA};
 use crate::speed::SpeedProfile;
+use crate::surface::EvalCounts;
 use crate::Error;
 use glam::DVec3;
 
@@ -225,14 +226,15 @@ pub fn taylor_terms(f: &Frame, k: DVec3, v: f64, vdot: f64, dt: f64) -> [DVec3; 
 }
 
 /// The paper's eq. (10), optionally followed by projection onto the curve, from `st0` through
-/// the velocity targets. One frame evaluation per sample: the frame at pₙ makes the step to
-/// pₙ₊₁ and is kept in sample n.
+/// the velocity targets. One frame evaluation per sample after the first (counted in `counts`):
+/// the frame at pₙ makes the step to pₙ₊₁ and is kept in sample n.
 pub fn taylor(
     curve: &Curve,
     st0: MarchState,
     targets: &[FrameTarget],
     fps: f64,
     project: bool,
+    counts: &mut EvalCounts,
 ) -> Result<Vec<Sample>, Error> {
     let dt = 1.0 / fps;
     let mut p = st0.p;
@@ -260,7 +262,7 @@ pub fn taylor(
             }
             d = k;
             check_finite(n, p, "velocity")?;
-            f = curve.frame(p);
+            f = curve.frame_counted(p, counts);
         }
         out.push(Sample {
             t: tg.t,
@@ -297,6 +299,17 @@ pub struct Sampling {
 /// also the exact velocity sequence (the reference for [`compare`]). Each sequence is sampled
 /// once.
 pub fn sample(spec: &SampleSpec, with_exact: bool) -> Result<Sampling, Error> {
+    sample_counted(spec, with_exact, &mut EvalCounts::default())
+}
+
+/// [`sample`], adding to `counts` the Hessian evaluations of every frame it evaluates: one at the
+/// start (shared by every sequence), one per accepted substep of every march, one per eq. (10)
+/// step.
+pub fn sample_counted(
+    spec: &SampleSpec,
+    with_exact: bool,
+    counts: &mut EvalCounts,
+) -> Result<Sampling, Error> {
     let mut m = Marcher::new(spec.curve, spec.max_step);
     let st0 = m.start(spec.start, spec.reverse)?;
     let vel_targets = velocity_targets(spec.speed, spec.timing);
@@ -320,7 +333,8 @@ pub fn sample(spec: &SampleSpec, with_exact: bool) -> Result<Sampling, Error> {
     let velocity = match spec.method {
         Method::Exact => march_to(&mut m, st0, &vel_targets, "velocity")?,
         Method::Taylor | Method::TaylorProjected => {
-            taylor(spec.curve, st0, &vel_targets, spec.timing.fps, spec.method == Method::TaylorProjected)?
+            let project = spec.method == Method::TaylorProjected;
+            taylor(spec.curve, st0, &vel_targets, spec.timing.fps, project, counts)?
         }
     };
     let met_velocity = std::mem::take(&mut m.singular);
@@ -333,10 +347,12 @@ pub fn sample(spec: &SampleSpec, with_exact: bool) -> Result<Sampling, Error> {
         let mut mx = Marcher::new(spec.curve, spec.max_step);
         let seq = march_to(&mut mx, st0, &vel_targets, "velocity")?;
         m.substeps += mx.substeps;
+        counts.add(mx.counts);
         Some(seq)
     } else {
         None
     };
+    counts.add(m.counts);
     Ok(Sampling {
         method: spec.method,
         length,

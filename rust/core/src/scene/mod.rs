@@ -58,7 +58,7 @@ use crate::mesh::{check_resolution, MAX_RESOLUTION};
 use crate::motion_limits::Limits;
 use crate::sampler::{Method, Timing};
 use crate::speed::{Interp, SpeedProfile};
-use crate::surface::Surface;
+use crate::surface::{EvalCounts, Surface};
 use crate::Error;
 use fields::{check_keys, expr_text, number, object, short, type_name, vec3};
 use glam::DVec3;
@@ -130,6 +130,12 @@ impl Scene {
     /// Validate a parsed JSON value. Also compiles both expressions, so that an error in them
     /// is reported here.
     pub fn from_value(v: &Value) -> Result<Scene, Error> {
+        Scene::from_value_counted(v, &mut EvalCounts::default())
+    }
+
+    /// [`Scene::from_value`], adding its compilations to `counts` (one per expression it
+    /// compiles: g and q).
+    pub fn from_value_counted(v: &Value, counts: &mut EvalCounts) -> Result<Scene, Error> {
         let m = object(v, "scene")?;
         check_keys(
             m,
@@ -289,7 +295,7 @@ impl Scene {
         };
         let limits = m.get("limits").map(parse_limits).transpose()?;
         // Compiling reports expression errors now, and is done once per scene.
-        let compiled = Compiled(compile(&g, &q, &params)?);
+        let compiled = Compiled(compile(&g, &q, &params, counts)?);
         let (bounds, auto_bounds) = if wants_auto {
             let reach = auto::reach(&speed, Timing { fps, duration });
             match auto::auto_bounds(&compiled.0, start, reach) {
@@ -387,10 +393,13 @@ impl Scene {
     }
 }
 
-/// Compile g and q with `params` into the curve g = q = 0 (eq. 1).
-fn compile(g: &str, q: &str, params: &[(String, f64)]) -> Result<Curve, Error> {
+/// Compile g and q with `params` into the curve g = q = 0 (eq. 1), counting each compilation in
+/// `counts`.
+fn compile(g: &str, q: &str, params: &[(String, f64)], counts: &mut EvalCounts) -> Result<Curve, Error> {
     let p: Vec<(&str, f64)> = params.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+    counts.compiles += 1;
     let g = Surface::parse(g, &p).map_err(|e| Error::at("surfaces.g", e))?;
+    counts.compiles += 1;
     let q = Surface::parse(q, &p).map_err(|e| Error::at("surfaces.q", e))?;
     if g.expr().is_constant() {
         return Err(Error::at("surfaces.g", "does not depend on x, y or z"));

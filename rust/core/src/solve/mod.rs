@@ -29,11 +29,11 @@ use crate::kinematics::{sequence_kinematics, sequence_kinematics_iter, Kinematic
 use crate::mesh::{Mesh, Mesher};
 use crate::motion_limits::{violations, Violation};
 use crate::sampler::{
-    frame_errors, sample, summarize, FrameError, Method, MethodErrors, Sample, SampleSpec, Sampling,
+    frame_errors, sample_counted, summarize, FrameError, Method, MethodErrors, Sample, SampleSpec, Sampling,
 };
 use crate::scene::Scene;
-use crate::surface::eval_counts;
-use crate::trace::{trace_scene, Polyline};
+use crate::surface::EvalCounts;
+use crate::trace::{trace_scene_counted, Polyline};
 use crate::Error;
 use std::hash::{Hash, Hasher};
 use std::sync::OnceLock;
@@ -169,9 +169,21 @@ impl Scene {
 
     /// Solve the scene, keeping `previous`'s trace when [`Scene::trace_key`] is unchanged.
     pub fn solve_reusing(&self, previous: Option<&Solution>) -> Result<Solution, Error> {
-        let c1 = eval_counts();
+        self.solve_counted(previous, &mut EvalCounts::default())
+    }
+
+    /// [`Scene::solve_reusing`], adding the work it does to `counts`: the Hessian evaluations of
+    /// the sampling (its marches and eq. 10 steps) and of the display trace, which are passed the
+    /// counter; the error readout and the arm take none, as they evaluate no frame (they read
+    /// the frames kept in the samples). The solution's [`SolveStats`] are this solve's share.
+    pub fn solve_counted(
+        &self,
+        previous: Option<&Solution>,
+        counts: &mut EvalCounts,
+    ) -> Result<Solution, Error> {
+        let c1 = *counts;
         let curve = self.curve();
-        let sampling = sample(
+        let sampling = sample_counted(
             &SampleSpec {
                 curve,
                 start: self.start,
@@ -182,8 +194,9 @@ impl Scene {
                 max_step: self.max_step(),
             },
             true,
+            counts,
         )?;
-        let c2 = eval_counts();
+        let c2 = *counts;
         let per_frame = match &sampling.exact {
             Some(exact) => frame_errors(curve, &sampling.velocity, exact, self.max_step()),
             None => Vec::new(),
@@ -195,13 +208,12 @@ impl Scene {
             summarize(&sampling.velocity, &per_frame)
         };
         let arm = arm_poses(self, &sampling.velocity, &sampling.linear);
-        let c3 = eval_counts();
         let reuse = previous.filter(|p| p.scene.trace_key() == self.trace_key());
         let components = match reuse {
             Some(p) => p.components.clone(),
-            None => trace_scene(curve, &self.bounds, self.start)?,
+            None => trace_scene_counted(curve, &self.bounds, self.start, counts)?,
         };
-        let c4 = eval_counts();
+        let c4 = *counts;
         let eq10_steps = if self.method == Method::Exact { 0 } else { self.timing().frames() as u64 };
         let stats = SolveStats {
             compiles: c4.compiles - c1.compiles,
@@ -209,10 +221,9 @@ impl Scene {
             sampling_hessians: (c2.hessians - c1.hessians) / 2,
             substeps: sampling.substeps as u64,
             eq10_steps,
-            trace_hessians: (c4.hessians - c3.hessians) / 2,
+            trace_hessians: (c4.hessians - c2.hessians) / 2,
             trace_reused: reuse.is_some(),
         };
-        debug_assert_eq!(c3.hessians, c2.hessians, "errors and arm must not evaluate Hessians");
         Ok(Solution {
             scene: self.clone(),
             sampling,

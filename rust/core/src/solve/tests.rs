@@ -1,6 +1,6 @@
 use super::*;
 use crate::sampler::compare;
-use crate::surface::eval_counts;
+use crate::surface::EvalCounts;
 use glam::DVec3;
 
 fn preset(name: &str) -> String {
@@ -27,9 +27,11 @@ fn counted_work_per_recompute() {
         for method in ["exact", "taylor", "taylor-projected"] {
             let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
             v["method"] = serde_json::json!(method);
-            let before = eval_counts();
-            let scene = Scene::from_value(&v).unwrap();
-            let sol = match scene.solve() {
+            // One counter through the recompute, parse and solve.
+            let mut counts = EvalCounts::default();
+            let before = counts;
+            let scene = Scene::from_value_counted(&v, &mut counts).unwrap();
+            let sol = match scene.solve_counted(None, &mut counts) {
                 Ok(s) => s,
                 // eq. (10) may stop at a singular point (crossing cylinders): not this test's concern.
                 Err(e) if method != "exact" => {
@@ -38,7 +40,7 @@ fn counted_work_per_recompute() {
                 }
                 Err(e) => panic!("{name}: {e}"),
             };
-            let after = eval_counts();
+            let after = counts;
             assert_eq!(after.compiles - before.compiles, 2, "{name} {method}: compiles per recompute");
             let st = sol.stats;
             assert_eq!(
