@@ -1,13 +1,8 @@
-// The main thread's side of the worker (web/src/worker.js). compute() posts {id, sceneJson};
-// at most one compute is in flight and at most one waits behind it (the newest: a drag that
-// outruns the core skips intermediate scenes). An answer that finds a newer scene waiting is
-// still newer than what the page shows: a bundle resolves {bundle, superseded: true} and is
-// drawn, and the waiting scene is posted once the page says it showed it (drawn(), at most
-// HOLD_MS later): a drag whose inputs came faster than the core answered showed nothing until
-// it stopped (bench/fluid.mjs: 5 results in 3 s at 50 inputs/s), and a worker computing while
-// the page draws took the CPU software WebGL needs (results come as fast as they are drawn).
-// An error then resolves {stale: true}, as any answer older than the newest request.
-// cancel() stops a compute (a new worker).
+// The main thread's side of the worker (worker.js): the requests' rules are requestQueue.js's;
+// this module starts the worker, supervises it and freezes each bundle as it arrives
+// (bundle.js). compute() resolves {bundle, superseded?} | {error, field} | {stale} |
+// {cancelled}; drawn() says the page showed a superseded answer (the newer scene then goes, at
+// most HOLD_MS later); cancel() stops a compute (a new worker).
 //
 // The worker may die: a wasm trap (the worker answers {fatal} and closes itself: a trapped
 // instance is not trusted again), an uncaught error ('error'), a message that cannot be read
@@ -22,321 +17,227 @@
 // Test hooks (fault injection) exist only when the page was opened with
 // `window.__velocurveTestHooks = true` set before its scripts run (the e2e tests and the soak do
 // this with an init script): `faults` below, and the worker's {type: 'crash'} message.
+import { RequestQueue } from './requestQueue.js';
+import { freezeBundle } from './bundle.js';
 
 /** How long a request may go unanswered before the worker counts as hung: far above any scene
  * within the core's limits on a loaded machine (the heaviest take seconds), so it never fires
  * on a legitimate compute; a dead worker is noticed at once through its lock. */
 export const WATCHDOG_MS = 60_000;
-/** A request pending at this many worker deaths is answered with an error. */
-const MAX_ATTEMPTS = 2;
 /** Restarts in a row without one answer before the page stops restarting (until the next
  * request): a worker that cannot even start must not loop. */
 const MAX_RESTARTS_IN_A_ROW = 4;
 /** The longest a newer scene waits for the page to draw a superseded answer (see drawn()). */
 const HOLD_MS = 1000;
 
-let instances = 0;
+/** Clients created in this page, for unique worker (and lock) names. */
+const created = { count: 0 };
 
+/** The fault injection of the e2e tests and the soak (see the top of this file). */
+function faultsOf(state) {
+  return {
+    /** Kill the worker as a browser would: no event, no answer. */
+    terminate: () => state.worker?.terminate(),
+    /** Ask the worker to fail: 'trap' (the next `n` solves trap), 'close' (the next compute
+     * closes the worker instead of answering), 'throw' (an uncaught error), 'hang' (the next
+     * compute blocks `ms` before answering). */
+    crash: (mode, opts = {}) => state.worker?.postMessage({ type: 'crash', mode, ...opts }),
+    /** Make every solve trap, also in the workers started from now on (a scene that kills
+     * the core each time); false stops arming new workers. */
+    trapAlways(on) {
+      state.trapAlways = Boolean(on);
+      if (on) state.worker?.postMessage({ type: 'crash', mode: 'trap', count: Infinity });
+    },
+    /** Change the watchdog bound (ms) for the requests posted from now on. */
+    setWatchdog: (ms) => (state.watchdogMs = ms),
+    /** `fn(bundle)` is called with each bundle as it arrives (frozen), before the page sees it
+     * (tests/e2e/bundle-frozen.test.mjs); null for none. */
+    set onBundle(fn) {
+      state.onBundle = fn;
+    },
+    get restarts() {
+      return state.restarts;
+    },
+    get generation() {
+      return state.generation;
+    },
+  };
+}
+
+/** A new worker named `name` (its lock's name too), wired to `onMessage(data)` and to
+ * `onFailure(reason)` for an error in it or a message that cannot be read. */
+function startWorker(name, { onMessage, onFailure, hooks, trapAlways }) {
+  const w = new Worker(new URL('./worker.js', import.meta.url), { type: 'module', name });
+  w.onmessage = ({ data }) => onMessage(data);
+  w.onerror = (e) => {
+    e.preventDefault?.(); // handled here: the page restarts the worker
+    onFailure(`an error in the worker: ${e.message || 'unknown error'}`);
+  };
+  w.onmessageerror = () => onFailure('a message from the worker could not be read');
+  if (hooks) w.postMessage({ type: 'test-hooks' });
+  if (hooks && trapAlways) w.postMessage({ type: 'crash', mode: 'trap', count: Infinity });
+  return w;
+}
+
+/** A name no other worker of this browser has (worker and lock names are per origin). */
+function uniqueTag() {
+  const rand = Math.random().toString(36).slice(2);
+  return `velocurve-core-${Date.now().toString(36)}-${rand}-${created.count++}`;
+}
+
+/** The supervisor's state: the worker, its generation (messages, errors and the lock of an
+ * older one are ignored), the restart counters, the timers. */
+function supervisorState(watchdogMs) {
+  return {
+    worker: null,
+    generation: 0,
+    restarts: 0,
+    failuresInARow: 0,
+    watchdog: 0, // the watchdog's timer
+    hold: 0, // the timer bounding a hold (see drawn)
+    watchdogMs,
+    trapAlways: false, // test hook: every new worker traps on every solve
+    onBundle: null, // test hook: see faults.onBundle
+  };
+}
+
+/** Start the worker and return the page's client of it. */
 export function createClient({ onBusy = () => {}, onRestart = () => {}, watchdogMs = WATCHDOG_MS } = {}) {
   const hooks = Boolean(globalThis.__velocurveTestHooks);
-  const tag = `velocurve-core-${Date.now().toString(36)}-${Math.random().toString(36).slice(2)}-${instances++}`;
-  let worker = null;
-  let generation = 0;
-  let restarts = 0;
-  let failuresInARow = 0;
-  let nextId = 1;
-  let newest = 0; // id of the newest compute request
-  let inFlight = null; // {id, req, attempts}
-  let queued = null; // {sceneJson, have, resolve}, not yet posted
-  let holding = 0; // a timer while a superseded answer is being drawn (queued waits, see drawn)
-  const calls = new Map(); // id → {msg, resolve, reject, attempts} for bvh/csv/gltf/fit/layout/memory
-  let watchdog = 0;
-  let trapAlways = false; // test hook: every new worker traps on every solve
+  const tag = uniqueTag();
+  const state = supervisorState(watchdogMs);
+  const queue = new RequestQueue((msg) => {
+    state.worker.postMessage(msg);
+    armWatchdog();
+  });
 
-  const busy = () => onBusy(Boolean(inFlight || queued));
+  const busy = () => onBusy(queue.busy);
 
   function spawn() {
-    generation++;
-    const gen = generation;
-    const name = `${tag}-${gen}`;
-    const w = new Worker(new URL('./worker.js', import.meta.url), { type: 'module', name });
-    w.onmessage = ({ data }) => gen === generation && onMessage(data);
-    w.onerror = (e) => {
-      e.preventDefault?.(); // handled here: the page restarts the worker
-      if (gen === generation) restart(`an error in the worker: ${e.message || 'unknown error'}`);
-    };
-    w.onmessageerror = () => gen === generation && restart('a message from the worker could not be read');
-    if (hooks) w.postMessage({ type: 'test-hooks' });
-    if (hooks && trapAlways) w.postMessage({ type: 'crash', mode: 'trap', count: Infinity });
-    worker = w;
-    return name;
-  }
-
-  /** The worker holds the lock `name` from its start: the page gets it when the worker is gone. */
-  function watchLock(name, gen) {
-    navigator.locks?.request(name, () => {
-      if (gen === generation) restart('the worker was stopped');
+    const gen = ++state.generation;
+    const live = () => gen === state.generation;
+    state.worker = startWorker(`${tag}-${gen}`, {
+      onMessage: (data) => live() && onMessage(data),
+      onFailure: (reason) => live() && restart(reason),
+      hooks,
+      trapAlways: state.trapAlways,
     });
   }
 
   function armWatchdog() {
-    clearTimeout(watchdog);
-    if (inFlight || calls.size) watchdog = setTimeout(onWatchdog, watchdogMs);
+    clearTimeout(state.watchdog);
+    if (queue.pending) state.watchdog = setTimeout(onWatchdog, state.watchdogMs);
   }
 
   function onWatchdog() {
-    // The oldest pending request waited too long: answer it with an error and do not send it
-    // again; the rest are sent to the new worker.
-    const secs = Math.round(watchdogMs / 1000);
-    const msg = `the computing worker gave no answer within ${secs} s`;
-    if (inFlight) {
-      inFlight.req.resolve({ error: msg, field: null });
-      inFlight = null;
-    } else {
-      for (const c of calls.values()) c.reject(new Error(msg));
-      calls.clear();
-    }
+    const secs = Math.round(state.watchdogMs / 1000);
+    queue.hung(`the computing worker gave no answer within ${secs} s`);
     restart(`no answer within ${secs} s`, { hung: true });
-  }
-
-  function post(req, attempts = 0) {
-    const id = nextId++;
-    newest = id;
-    inFlight = { id, req, attempts };
-    worker.postMessage({ id, type: 'compute', sceneJson: req.sceneJson, have: req.have() });
-    armWatchdog();
   }
 
   function onMessage(data) {
     if (data.type === 'alive') {
-      watchLock(data.name, generation);
+      // The worker holds the lock named after it from its start: the page gets it when the
+      // worker is gone.
+      const gen = state.generation;
+      navigator.locks?.request(
+        data.name,
+        () => gen === state.generation && restart('the worker was stopped'),
+      );
       return;
     }
-    if (data.fatal !== undefined) {
-      restart(`the core crashed: ${data.fatal}`);
-      return;
-    }
-    failuresInARow = 0;
-    const call = calls.get(data.id);
-    if (call) {
-      calls.delete(data.id);
-      armWatchdog();
-      if (data.error !== undefined)
-        call.reject(Object.assign(new Error(data.error), { field: data.field ?? null }));
-      else call.resolve(data.text ?? data.bytes ?? data.layout ?? data.fitted ?? data.memory);
-      return;
-    }
-    if (!inFlight || inFlight.id !== data.id) return;
-    const done = inFlight;
-    inFlight = null;
-    if (queued && data.error === undefined) {
-      // The newer scene waits until this one is drawn (drawn()): posted now, its `have` would
-      // not name the meshes and curves the page is about to draw.
-      holding = setTimeout(drawn, HOLD_MS);
-      done.req.resolve({ bundle: data.bundle, superseded: true });
-    } else if (queued) {
-      const q = queued;
-      queued = null;
-      post(q);
-      done.req.resolve({ stale: true });
-    } else if (data.id !== newest) {
-      done.req.resolve({ stale: true });
-    } else if (data.error !== undefined) {
-      done.req.resolve({ error: data.error, field: data.field ?? null });
-    } else {
-      done.req.resolve({ bundle: data.bundle });
-    }
-    armWatchdog();
-    busy();
+    if (data.fatal !== undefined) return restart(`the core crashed: ${data.fatal}`);
+    state.failuresInARow = 0;
+    if (data.bundle) state.onBundle?.(freezeBundle(data.bundle));
+    const { answered, hold } = queue.answer(data);
+    if (hold) state.hold = setTimeout(drawn, HOLD_MS);
+    if (answered) armWatchdog();
+    if (answered === 'compute') busy();
   }
 
   /** Replace the worker and send again what it had not answered. A cancel (see `cancel`) is
    * not a failure: it is neither counted nor reported. */
   function restart(reason, { hung = false, cancelled = false } = {}) {
-    clearTimeout(watchdog);
-    clearTimeout(holding);
-    holding = 0;
-    const old = worker;
-    worker = null;
-    generation++; // the old worker's messages, errors and lock are ignored from now on
+    clearTimeout(state.watchdog);
+    clearTimeout(state.hold);
+    const old = state.worker;
+    state.worker = null;
+    state.generation++; // the old worker's messages, errors and lock are ignored from now on
     old?.terminate();
     if (!cancelled) {
-      restarts++;
-      failuresInARow++;
+      state.restarts++;
+      state.failuresInARow++;
     }
     const lost = `the computing worker stopped (${reason})`;
-    if (failuresInARow > MAX_RESTARTS_IN_A_ROW) {
+    if (state.failuresInARow > MAX_RESTARTS_IN_A_ROW) {
       // Do not loop: answer everything with the error; the next request starts a worker again.
-      inFlight?.req.resolve({ error: `${lost} ${failuresInARow} times in a row`, field: null });
-      queued?.resolve({ error: `${lost} ${failuresInARow} times in a row`, field: null });
-      for (const c of calls.values()) c.reject(new Error(lost));
-      inFlight = queued = null;
-      calls.clear();
+      queue.giveUp(lost, `${state.failuresInARow} times in a row`);
       busy();
       onRestart({ reason, resent: false, gaveUp: true });
       return;
     }
     spawn();
-    let resent = false;
-    for (const [id, c] of calls) {
-      if (++c.attempts >= MAX_ATTEMPTS) {
-        calls.delete(id);
-        c.reject(new Error(`${lost} twice while working on it`));
-      } else {
-        worker.postMessage(c.msg);
-      }
-    }
-    if (inFlight) {
-      const { req, attempts } = inFlight;
-      inFlight = null;
-      if (queued) {
-        // The newest scene goes first; the one that was computing is out of date anyway.
-        req.resolve({ stale: true });
-        const q = queued;
-        queued = null;
-        post(q);
-      } else if (attempts + 1 >= MAX_ATTEMPTS) {
-        req.resolve({ error: `${lost} twice while computing this scene`, field: null });
-      } else {
-        post(req, attempts + 1);
-      }
-      resent = true;
-    } else if (queued) {
-      const q = queued;
-      queued = null;
-      post(q);
-      resent = true;
-    }
+    const resent = queue.resend(lost);
     armWatchdog();
     busy();
     if (!cancelled) onRestart({ reason, resent, hung, gaveUp: false });
   }
 
-  /** Stop the compute in flight and the one queued (a scene that takes too long): the worker is
-   * replaced by a new one, both resolve {cancelled: true}, and pending exports are sent again.
-   * False when nothing was computing. */
-  function cancel() {
-    if (!inFlight && !queued) return false;
-    inFlight?.req.resolve({ cancelled: true });
-    queued?.resolve({ cancelled: true });
-    inFlight = queued = null;
-    newest = nextId; // an answer still on its way is stale
-    restart('cancelled', { cancelled: true });
-    return true;
-  }
-
   function ensureWorker() {
-    if (!worker) {
-      failuresInARow = 0;
+    if (!state.worker) {
+      state.failuresInARow = 0;
       spawn();
     }
   }
 
-  let early = null; // {sceneJson, answer}: see prefetch
-
-  /** Start computing the scene the page will show first, before the page is built (its WebGL
-   * context and shaders take most of a second in software WebGL): the first compute() of the
-   * same text, with nothing drawn yet, takes this answer instead of asking again. */
-  function prefetch(sceneJson) {
-    early = { sceneJson, answer: compute(sceneJson) };
-  }
-
   /** Compute a scene (JSON text). `have()` returns the {meshKey, traceKey} the page already
-   * draws, evaluated when the request is posted. Resolves {bundle} | {error, field} | {stale}. */
+   * draws, evaluated when the request is posted. */
   function compute(sceneJson, have = () => ({})) {
-    if (early) {
-      const { sceneJson: text, answer } = early;
-      early = null;
-      const h = have();
-      if (text === sceneJson && !h.meshKey && !h.traceKey) return answer;
-    }
+    const early = queue.takeEarly(sceneJson, have);
+    if (early) return early;
     ensureWorker();
     return new Promise((resolve) => {
-      const req = { sceneJson, have, resolve };
-      if (inFlight || holding) {
-        queued?.resolve({ stale: true });
-        queued = req;
-      } else {
-        post(req);
-      }
+      queue.enqueue({ sceneJson, have, resolve });
       busy();
     });
   }
 
   /** The page showed the superseded answer: the scene waiting is posted. */
   function drawn() {
-    if (!holding) return;
-    clearTimeout(holding);
-    holding = 0;
-    if (queued && !inFlight && worker) {
-      const q = queued;
-      queued = null;
-      post(q);
-    }
-    busy();
+    clearTimeout(state.hold);
+    if (queue.drawn()) busy();
   }
 
   function call(msg) {
     ensureWorker();
-    const id = nextId++;
-    return new Promise((resolve, reject) => {
-      const m = { id, ...msg };
-      calls.set(id, { msg: m, resolve, reject, attempts: 0 });
-      worker.postMessage(m);
-      armWatchdog();
-    });
+    return queue.call(msg);
   }
 
-  /** Ask the worker for an export of a scene: text ('bvh', 'csv'), a Uint8Array ('gltf'), or
-   * the fitted profile ('fit'). */
-  const exportText = (type, sceneJson, extra = {}) => call({ type, sceneJson, ...extra });
-  /** The core's buffer layouts ({frame, arm, speed, singular}: field → offset, and Stride). */
-  const layout = () => call({ type: 'layout' });
-  /** The worker's wasm memory, in bytes (it only grows; a new worker starts small). */
-  const memory = () => call({ type: 'memory' });
-
   spawn();
-
-  /** Fault injection, for the e2e tests and the soak only (see the top of this file). */
-  const faults = hooks
-    ? {
-        /** Kill the worker as a browser would: no event, no answer. */
-        terminate: () => worker?.terminate(),
-        /** Ask the worker to fail: 'trap' (the next `n` solves trap), 'close' (the next compute
-         * closes the worker instead of answering), 'throw' (an uncaught error), 'hang' (the next
-         * compute blocks `ms` before answering). */
-        crash: (mode, opts = {}) => worker?.postMessage({ type: 'crash', mode, ...opts }),
-        /** Make every solve trap, also in the workers started from now on (a scene that kills
-         * the core each time); false stops arming new workers. */
-        trapAlways(on) {
-          trapAlways = Boolean(on);
-          if (on) worker?.postMessage({ type: 'crash', mode: 'trap', count: Infinity });
-        },
-        /** Change the watchdog bound (ms) for the requests posted from now on. */
-        setWatchdog: (ms) => (watchdogMs = ms),
-        get restarts() {
-          return restarts;
-        },
-        get generation() {
-          return generation;
-        },
-      }
-    : null;
-
   return {
     compute,
     drawn,
-    prefetch,
-    cancel,
-    exportText,
-    layout,
-    memory,
-    faults,
+    /** Start computing the scene the page will show first, before the page is built (its WebGL
+     * context and shaders take most of a second in software WebGL): the first compute() of the
+     * same text, with nothing drawn yet, takes this answer instead of asking again. */
+    prefetch: (sceneJson) => queue.prefetched(sceneJson, compute(sceneJson)),
+    /** Stop the compute in flight and the one queued (a scene that takes too long): the worker
+     * is replaced by a new one, both resolve {cancelled: true}, and pending exports are sent
+     * again. False when nothing was computing. */
+    cancel: () => queue.cancel() && (restart('cancelled', { cancelled: true }), true),
+    /** Ask the worker for an export of a scene: text ('bvh', 'csv'), a Uint8Array ('gltf'), or
+     * the fitted profile ('fit'). */
+    exportText: (type, sceneJson, extra = {}) => call({ type, sceneJson, ...extra }),
+    /** The core's buffer layouts ({frame, arm, speed, singular}: field → offset, and Stride). */
+    layout: () => call({ type: 'layout' }),
+    /** The worker's wasm memory, in bytes (it only grows; a new worker starts small). */
+    memory: () => call({ type: 'memory' }),
+    faults: hooks ? faultsOf(state) : null,
     get restarts() {
-      return restarts;
+      return state.restarts;
     },
     get busy() {
-      return Boolean(inFlight || queued);
+      return queue.busy;
     },
   };
 }

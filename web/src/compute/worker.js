@@ -47,16 +47,30 @@ const LAYOUT = {
   limit: { ...Limit },
 };
 
-/** The second module (the same core with `fit` and `gltf`), loaded on the first "Fastest
- * within limits" or glTF export. */
-let extraCore = null;
+/** The worker's state. */
+const state = {
+  /** The wasm instance's exports (for its memory), once initialised. */
+  wasm: null,
+  /** The second module's core (the same core with `fit` and `gltf`), loaded on the first
+   * "Fastest within limits" or glTF export. */
+  extraCore: null,
+  /** Calls into the core during the current compute, counted (sent with the bundle): one
+   * `solve`, `meshes` and `coarseMeshes` only when the mesh key changed, and getters of the
+   * results. */
+  calls: { solve: 0, meshes: 0, coarseMeshes: 0, getters: 0 },
+  /** The last solved scene's text and its core bundle, for exports of the scene on screen. */
+  last: { sceneJson: null, bundle: null },
+  /** Whether the page enabled the fault injection (the {type: 'crash'} message). */
+  hooks: false,
+};
+
 async function extra() {
-  if (!extraCore) {
+  if (!state.extraCore) {
     const m = await import('../../pkg-extra/velocurve_wasm.js');
     await m.default();
-    extraCore = new m.Velocurve();
+    state.extraCore = new m.Velocurve();
   }
-  return extraCore;
+  return state.extraCore;
 }
 const METHOD_NAMES = {
   [Method.Exact]: 'exact',
@@ -64,24 +78,19 @@ const METHOD_NAMES = {
   [Method.TaylorProjected]: 'taylor-projected',
 };
 
-/** Calls into the core during the current compute, counted (sent with the bundle): one
- * `solve`, `meshes` and `coarseMeshes` only when the mesh key changed, and getters of the
- * results. */
-let calls = { solve: 0, meshes: 0, coarseMeshes: 0, getters: 0 };
-
-/** `obj` with every method call and property read counted in `calls` (methods of the handle
+/** `obj` with every method call and property read counted in `state.calls` (methods of the handle
  * by name, everything read from a result as a getter). */
 function counted(obj, isHandle) {
   return new Proxy(obj, {
     get(target, key) {
       const value = Reflect.get(target, key);
       if (typeof value !== 'function') {
-        calls.getters++;
+        state.calls.getters++;
         return value;
       }
       return (...args) => {
-        if (isHandle && key in calls) calls[key]++;
-        else calls.getters++;
+        if (isHandle && key in state.calls) state.calls[key]++;
+        else state.calls.getters++;
         const out = value.apply(target, args);
         return out && typeof out === 'object' && typeof out.free === 'function' ? counted(out, false) : out;
       };
@@ -89,10 +98,9 @@ function counted(obj, isHandle) {
   });
 }
 
-/** The wasm instance's exports (for its memory) and the counted core handle. */
-let wasm = null;
+/** The counted core handle, once the wasm instance is initialised. */
 const ready = init().then((exports) => {
-  wasm = exports;
+  state.wasm = exports;
   return counted(new Velocurve(), true);
 });
 
@@ -108,7 +116,6 @@ if (self.name && self.navigator?.locks) {
 // ---- fault injection (test only) ------------------------------------------------------------
 // {type: 'crash', mode} is honoured only after {type: 'test-hooks'}, which client.js sends only
 // when the page was opened with window.__velocurveTestHooks set (the e2e tests and the soak).
-let hooks = false;
 const armed = { trap: 0, close: 0, hang: 0 };
 /** A genuine wasm trap ('unreachable', what a Rust panic becomes in wasm), from a tiny module. */
 function trap() {
@@ -128,9 +135,6 @@ function crash({ mode, count = 1, ms = 0 }) {
   else throw new Error(`unknown crash mode '${mode}'`);
 }
 
-/** The last solved scene's text and bundle, for exports of the scene on screen. */
-let last = { sceneJson: null, bundle: null };
-
 /** Solve `sceneJson` (one core call). Throws the core's Error (with .field) on bad input. */
 function solve(core, sceneJson) {
   if (armed.trap > 0) {
@@ -138,8 +142,8 @@ function solve(core, sceneJson) {
     trap();
   }
   const bundle = core.solve(sceneJson);
-  last.bundle?.free();
-  last = { sceneJson, bundle };
+  state.last.bundle?.free();
+  state.last = { sceneJson, bundle };
   return bundle;
 }
 
@@ -176,8 +180,11 @@ function sequence(b, seq) {
   };
 }
 
+/** Solve `sceneJson` and read everything the page draws (the bundle: see bundle.js); the
+ * meshes and the trace only when they differ from what the page draws (`have`).
+ * @returns {import('./bundle.js').Bundle} */
 function compute(core, { sceneJson, have }) {
-  calls = { solve: 0, meshes: 0, coarseMeshes: 0, getters: 0 };
+  state.calls = { solve: 0, meshes: 0, coarseMeshes: 0, getters: 0 };
   const b = solve(core, sceneJson);
   const meshKey = b.meshKey;
   let meshes = null;
@@ -231,8 +238,8 @@ function compute(core, { sceneJson, have }) {
       : null,
     stats: Array.from(b.stats()),
     hasBvh: true,
-    calls,
-    memory: wasm.memory.buffer.byteLength,
+    calls: state.calls,
+    memory: state.wasm.memory.buffer.byteLength,
   };
 }
 
@@ -246,6 +253,7 @@ function transferables(value, out = new Set()) {
 
 /** The bundle of `sceneJson`: the last one when it is the scene on screen. */
 function bundleOf(core, sceneJson) {
+  const { last } = state;
   return last.sceneJson === sceneJson && last.bundle ? last.bundle : solve(core, sceneJson);
 }
 
@@ -254,8 +262,8 @@ self.onmessage = async ({ data: msg }) => {
     const core = await ready;
     if (msg.type === 'compute') {
       if (armed.close > 0) {
-        // Gone before answering, whatever the answer would have been (a scene the core refuses
-        // too: found by the soak, seed 2, where every compute of the edit was an error).
+        // Gone before answering, whatever the answer would have been (also for a scene the core
+        // refuses: an edit whose every compute is an error must recover too).
         armed.close = 0;
         self.close();
         return;
@@ -268,10 +276,10 @@ self.onmessage = async ({ data: msg }) => {
       }
       self.postMessage({ id: msg.id, bundle }, [...transferables(bundle)]);
     } else if (msg.type === 'memory') {
-      self.postMessage({ id: msg.id, memory: wasm.memory.buffer.byteLength });
+      self.postMessage({ id: msg.id, memory: state.wasm.memory.buffer.byteLength });
     } else if (msg.type === 'test-hooks') {
-      hooks = true;
-    } else if (msg.type === 'crash' && hooks) {
+      state.hooks = true;
+    } else if (msg.type === 'crash' && state.hooks) {
       crash(msg);
     } else if (msg.type === 'layout') {
       self.postMessage({ id: msg.id, layout: LAYOUT });
