@@ -7,6 +7,7 @@ import { setLayout } from '../../web/src/compute/layout.js';
 import { toViewModel, radiusOf } from '../../web/src/compute/viewModel.js';
 import { freezeBundle } from '../../web/src/compute/bundle.js';
 import { ARC_DIVISIONS, ARC_LABEL } from '../../web/src/compute/arcTable.js';
+import { arcLengths, parameterAt, pointAtParameter } from '../../web/src/compute/catmullRom.js';
 
 // A frame record: t, s, then the tangent k; an error record: residual, position, timing.
 const F = { Stride: 5, Time: 0, S: 1, K: 2 };
@@ -164,5 +165,34 @@ test('an open component: the samples run from the start the way the motion goes'
       Math.abs(((a - want + 3 * Math.PI) % (2 * Math.PI)) - Math.PI) < 0.05,
       `frame ${m} at angle ${a}`,
     );
+  }
+});
+
+test("catmullRom.js is three's curve to the bit: open, closed, a repeated point, both ends", () => {
+  // A wavy open polyline with a point repeated (three's safety check for dt < 1e-4).
+  const raw = [
+    [0, 0, 0],
+    [1, 0.2, 0],
+    [1, 0.2, 0],
+    [2, 1, 0.5],
+    [2.5, 0.3, 1],
+    [3, -0.4, 1.2],
+  ];
+  const flat = Float64Array.from(raw.flat());
+  for (const closed of [false, true]) {
+    const curve = new CatmullRomCurve3(
+      raw.map((p) => new Vector3(...p)),
+      closed,
+    );
+    const table = arcLengths(flat, closed, ARC_DIVISIONS);
+    assert.deepEqual(Array.from(table), curve.getLengths(), `closed ${closed}: the table`);
+    for (const u of [0, 0.1, 0.25, 1 / 3, 0.5, 0.999, 1]) {
+      const want = curve.getPointAt(u).toArray();
+      assert.deepEqual(
+        pointAtParameter(flat, closed, parameterAt(table, u)),
+        want,
+        `closed ${closed}, u ${u}`,
+      );
+    }
   }
 });
