@@ -1,6 +1,7 @@
 // The layouts of the core's flat buffers, as the core defines them (the `FrameField`,
-// `ArmField`, `SpeedField` and `SingularField` enums of rust/wasm): the worker sends them with
-// every bundle and main.js installs them here, so no module repeats an offset by hand.
+// `ArmField`, `SpeedField` and `SingularField` enums of rust/wasm): the worker sends them on
+// request (client.layout()) and the page installs them here before its first bundle is drawn,
+// so no module repeats an offset by hand.
 // Read them at call time (`layout.frame.Stride`), not at import time.
 export const layout = {
   frame: null,
@@ -14,7 +15,7 @@ export const layout = {
   limit: null,
 };
 
-/** Install the layouts of a bundle (`bundle.layout`). */
+/** Install the layouts the worker sent (client.layout()). */
 export function setLayout(l) {
   Object.assign(layout, l);
 }
