@@ -5,10 +5,15 @@
 // multisampled). Headless Chromium with SwiftShader, 1400×850, device pixel ratio 1, dark theme.
 //
 //   node bench/screens.mjs --before DIR --after DIR [--out tests/screenshots/fluid] [--presets a,b]
+//     [--after-query render=direct]
 //
 // Prints a Markdown table (max and mean per-channel difference over the views' canvas, share of
-// pixels whose largest channel difference exceeds 2 and 8 of 255) and writes before/after/diff
-// PNGs (the diff: pixels over 8 in red on the dimmed "before").
+// pixels whose largest channel difference exceeds 2, 8 and 16 of 255) and writes
+// before/after/diff PNGs (the diff: pixels over 8 in red on the dimmed "before").
+// `--after-query Q` opens the after build at `?Q` (e.g. `render=direct`: the direct render
+// pipeline against the composited one of the same build given as --before); a page drawn by the
+// direct pipeline is drawn again and read in one task (its canvas is cleared once shown), and
+// its playback paths are not compared (it has one path).
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -27,6 +32,8 @@ const PRESETS = opt(
     .join(','),
 ).split(',');
 
+const AFTER_QUERY = opt('--after-query', '');
+
 async function open(browser, url, preset) {
   const context = await browser.newContext({ viewport: VIEWPORT, deviceScaleFactor: 1, colorScheme: 'dark' });
   const page = await context.newPage();
@@ -39,8 +46,12 @@ async function open(browser, url, preset) {
   return { context, page, errors };
 }
 
-/** The views' canvas as a PNG data URL. */
-const grab = (page) => page.evaluate(() => document.getElementById('gl').toDataURL('image/png'));
+/** The views' canvas as a PNG data URL (drawn first in the same task by the direct pipeline). */
+const grab = (page) =>
+  page.evaluate(() => {
+    if (document.body.dataset.render === 'direct') window.__velocurveRender.drawAs('full');
+    return document.getElementById('gl').toDataURL('image/png');
+  });
 
 /** Difference of two PNG data URLs, computed in `page`: figures and a diff PNG. */
 function diff(page, a, b) {
@@ -64,6 +75,7 @@ function diff(page, a, b) {
       let sum = 0;
       let over2 = 0;
       let over8 = 0;
+      let over16 = 0;
       const n = x.width * x.height;
       for (let i = 0; i < 4 * n; i += 4) {
         let d = 0;
@@ -75,6 +87,7 @@ function diff(page, a, b) {
         max = Math.max(max, d);
         if (d > 2) over2++;
         if (d > 8) over8++;
+        if (d > 16) over16++;
         out.data[i] = d > 8 ? 255 : x.data[i] / 3;
         out.data[i + 1] = d > 8 ? 0 : x.data[i + 1] / 3;
         out.data[i + 2] = d > 8 ? 0 : x.data[i + 2] / 3;
@@ -90,6 +103,7 @@ function diff(page, a, b) {
         mean: sum / (3 * n),
         over2_pct: (100 * over2) / n,
         over8_pct: (100 * over8) / n,
+        over16_pct: (100 * over16) / n,
         png: c.toDataURL('image/png'),
       };
     },
@@ -100,7 +114,7 @@ function diff(page, a, b) {
 const save = (name, dataUrl) =>
   fs.writeFileSync(path.join(OUT, name), Buffer.from(dataUrl.split(',')[1], 'base64'));
 const row = (name, d) =>
-  `| ${name} | ${d.max} | ${d.mean.toFixed(3)} | ${d.over2_pct.toFixed(2)} % | ${d.over8_pct.toFixed(2)} % |`;
+  `| ${name} | ${d.max} | ${d.mean.toFixed(3)} | ${d.over2_pct.toFixed(2)} % | ${d.over8_pct.toFixed(2)} % | ${d.over16_pct.toFixed(2)} % |`;
 
 async function main() {
   const before = await startServer({ dir: path.resolve(opt('--before')) });
@@ -115,7 +129,7 @@ async function main() {
       const a = await open(browser, before.url, preset);
       const shotA = await grab(a.page);
       await a.context.close();
-      const b = await open(browser, after.url, preset);
+      const b = await open(browser, AFTER_QUERY ? `${after.url}?${AFTER_QUERY}` : after.url, preset);
       const shotB = await grab(b.page);
       const d = await diff(b.page, shotA, shotB);
       save(`${preset}-before.png`, shotA);
@@ -126,7 +140,9 @@ async function main() {
         `screens: ${preset} at rest: max ${d.max}, > 8: ${d.over8_pct.toFixed(2)} % ${b.errors.join(' ')}`,
       );
       // Playback frames: the composited frame against the full render of the same frame.
-      const hasArm = await b.page.evaluate(() => window.__velocurve.state.hasArm);
+      const hasArm = await b.page.evaluate(
+        () => window.__velocurve.state.hasArm && document.body.dataset.render !== 'direct',
+      );
       if (hasArm) {
         await b.page.waitForFunction(() => window.__velocurveRender.stats.cacheReady, null, {
           timeout: 60000,
@@ -164,9 +180,9 @@ async function main() {
     await before.close();
     await after.close();
   }
-  const head = '| | max | mean | > 2 | > 8 |\n|---|---|---|---|---|';
+  const head = '| | max | mean | > 2 | > 8 | > 16 |\n|---|---|---|---|---|---|';
   console.log(
-    `At rest, before → after (${VIEWPORT.width}×${VIEWPORT.height}, the views' canvas):\n\n${head}`,
+    `At rest, before → after${AFTER_QUERY ? ` ?${AFTER_QUERY}` : ''} (${VIEWPORT.width}×${VIEWPORT.height}, the views' canvas):\n\n${head}`,
   );
   console.log(rest.join('\n'));
   console.log(`\nPlayback frames, composited → full render of the same frame (after):\n\n${head}`);

@@ -7,7 +7,7 @@
 // ('drawn'), the frame changed ('frame') and the page is ready ('ready').
 import * as THREE from 'three';
 import GUI from 'lil-gui';
-import { createViews, LAYER_LINEAR, LAYER_VELOCITY } from '../render/views.js';
+import { createViews, LAYER_LINEAR, LAYER_VELOCITY } from '../view3d/views.js';
 import { createObjects, COLORS } from '../view3d/objects.js';
 import { createArm } from '../view3d/arm.js';
 import { setLayout } from '../compute/layout.js';

@@ -5,7 +5,7 @@
 // existing objects.
 import * as THREE from 'three';
 import { layout } from '../compute/layout.js';
-import { movingLayer } from '../render/views.js';
+import { onMovingLayer } from '../render/contract.js';
 
 /** The joints in layout.arm, shoulder to hand tip. */
 const JOINT_FIELDS = ['Shoulder', 'Elbow', 'Wrist', 'Tip'];
@@ -34,15 +34,11 @@ export function createArm(scene, layer, jointColor) {
   missGeo.setAttribute('position', new THREE.BufferAttribute(new Float32Array(6), 3));
   const miss = new THREE.Line(missGeo, new THREE.LineBasicMaterial({ color: MISS }));
   miss.frustumCulled = false;
-  for (const o of [...segments, ...joints, base, miss]) {
-    o.layers.set(movingLayer(layer)); // moved every frame (compositor.js)
-    group.add(o);
-  }
+  // Moved every frame: on the view's moving layer.
+  for (const o of [...segments, ...joints, base, miss]) group.add(onMovingLayer(o, layer));
 
-  let poses = null;
-  let targets = null;
-  let radius = 0.02;
-  let enabled = true;
+  /** The poses and targets shown (null: none), the segments' radius, whether the arm is shown. */
+  const state = { poses: null, targets: null, radius: 0.02, enabled: true };
 
   function placeCylinder(mesh, a, b, r) {
     _d.subVectors(b, a);
@@ -55,47 +51,47 @@ export function createArm(scene, layer, jointColor) {
   /** Poses (Float64Array, layout.arm.Stride per frame) or null to hide the arm; `xyz` are the
    * targets. */
   function setPoses(p, xyz, sceneRadius) {
-    poses = p && p.length >= layout.arm.Stride ? p : null;
-    targets = xyz;
-    group.visible = enabled && poses !== null;
-    if (!poses) return;
+    state.poses = p && p.length >= layout.arm.Stride ? p : null;
+    state.targets = xyz;
+    group.visible = state.enabled && state.poses !== null;
+    if (!state.poses) return;
     // Segment thickness from the arm's own size: the summed bone lengths of frame 0.
     let total = 0;
     for (let j = 0; j < 3; j++) {
-      _a.fromArray(poses, layout.arm[JOINT_FIELDS[j]]);
-      _b.fromArray(poses, layout.arm[JOINT_FIELDS[j + 1]]);
+      _a.fromArray(state.poses, layout.arm[JOINT_FIELDS[j]]);
+      _b.fromArray(state.poses, layout.arm[JOINT_FIELDS[j + 1]]);
       total += _a.distanceTo(_b);
     }
-    radius = Math.min(Math.max(total * 0.022, sceneRadius * 0.004), sceneRadius * 0.03);
+    state.radius = Math.min(Math.max(total * 0.022, sceneRadius * 0.004), sceneRadius * 0.03);
   }
 
   /** Move the arm to frame n. */
   function show(n) {
-    if (!poses) return;
+    if (!state.poses) return;
     const A = layout.arm;
-    const count = poses.length / A.Stride;
+    const count = state.poses.length / A.Stride;
     const i = Math.min(Math.max(n, 0), count - 1) * A.Stride;
     for (let j = 0; j < 3; j++) {
-      _a.fromArray(poses, i + A[JOINT_FIELDS[j]]);
-      _b.fromArray(poses, i + A[JOINT_FIELDS[j + 1]]);
-      placeCylinder(segments[j], _a, _b, radius * WIDTHS[j]);
+      _a.fromArray(state.poses, i + A[JOINT_FIELDS[j]]);
+      _b.fromArray(state.poses, i + A[JOINT_FIELDS[j + 1]]);
+      placeCylinder(segments[j], _a, _b, state.radius * WIDTHS[j]);
     }
     for (let j = 0; j < 4; j++) {
-      joints[j].position.fromArray(poses, i + A[JOINT_FIELDS[j]]);
-      joints[j].scale.setScalar(radius * JOINTS[j]);
+      joints[j].position.fromArray(state.poses, i + A[JOINT_FIELDS[j]]);
+      joints[j].scale.setScalar(state.radius * JOINTS[j]);
     }
     // A short pedestal under the shoulder: the arm's root.
-    _a.fromArray(poses, i + A.Shoulder);
+    _a.fromArray(state.poses, i + A.Shoulder);
     _b.copy(_a);
-    _b.z -= radius * 6;
-    placeCylinder(base, _b, _a, radius * 2.2);
-    const reached = poses[i + A.Reached] > 0.5;
-    miss.visible = !reached && targets !== null;
+    _b.z -= state.radius * 6;
+    placeCylinder(base, _b, _a, state.radius * 2.2);
+    const reached = state.poses[i + A.Reached] > 0.5;
+    miss.visible = !reached && state.targets !== null;
     if (miss.visible) {
       const arr = missGeo.attributes.position.array;
       for (let k = 0; k < 3; k++) {
-        arr[k] = poses[i + A.Tip + k];
-        arr[3 + k] = targets[3 * n + k];
+        arr[k] = state.poses[i + A.Tip + k];
+        arr[3 + k] = state.targets[3 * n + k];
       }
       missGeo.attributes.position.needsUpdate = true;
     }
@@ -105,8 +101,8 @@ export function createArm(scene, layer, jointColor) {
     setPoses,
     show,
     set enabled(v) {
-      enabled = v;
-      group.visible = v && poses !== null;
+      state.enabled = v;
+      group.visible = v && state.poses !== null;
     },
     get visible() {
       return group.visible;
