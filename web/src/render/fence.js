@@ -1,7 +1,7 @@
 // WebGL fences polled in short timeouts: when the GPU is done with the work queued so far
-// (views.js back-pressure: software WebGL's frames take tens to hundreds of milliseconds).
+// (composited.js back-pressure: software WebGL's frames are slow).
 
-/** How often a fence's status is read (a read answers within ~1 ms here). */
+/** How often a fence's status is read (a read answers at once). */
 const POLL_MS = 2;
 /** A fence still unsignalled after this long is given up (done, not measured): a lost context. */
 export const GPU_WAIT_MAX_MS = 3000;

@@ -7,7 +7,7 @@
 //   it, then the peeled layers in front of the fragment blended over it in their draw order (the
 //   surfaces in front of an arm). Shading the layers in the moving objects' own fragments reads
 //   them only where a moving object is (a quad over the moving objects' box read M there too,
-//   and the layers under every covered pixel once more: 8.5 of 19 ms of a playback frame).
+//   and the layers under every covered pixel once more, much of a playback frame's cost).
 //
 // Each copy is made once per material and follows the original's colour, opacity and side at
 // every use; its program is compiled after the first frame (compositor.js warmPlayback).

@@ -1,9 +1,8 @@
 // Warming up software WebGL (compositor.js warm, warmRest, warmFull, warmPlayback): SwiftShader
 // turns a shader into machine code when it is first drawn with a render state (a Vulkan
-// pipeline), not when it is linked, so a program's first draw costs tens of milliseconds of the
-// GPU process (25–110 ms per kind of object here, a marker's instanced Lambert the most,
-// measured one kind at a time, each waited for). Drawing a stand-in of each kind of object on
-// one pixel before the real objects have vertices makes them then.
+// pipeline), not when it is linked, so a program's first draw costs the GPU process a long
+// while (for each kind of object, an instanced Lambert marker the most). Drawing a stand-in of
+// each kind of object on one pixel before the real objects have vertices makes them then.
 import * as THREE from 'three';
 
 /** One object of each kind in `scene` (meshes, lines, points with one material, for which
@@ -92,7 +91,7 @@ const _q = new THREE.Quaternion();
 /** Draw a stand-in of each kind of object of `scene` for which `keep(o)` holds onto the canvas,
  * behind `camera` (clipped: no pixel changes): the canvas's formats are not a target's, and
  * what is drawn straight onto it (playback's arrows, compositor.js composite) has render states
- * of its own, made at the first playback frame otherwise (20–60 ms more than the next). */
+ * of its own, made at the first playback frame otherwise (which then costs more than the next). */
 export function warmOnCanvas(renderer, scene, camera, keep) {
   const stand = objectKinds(scene, keep).map(standIn);
   if (!stand.length) return;

@@ -1,4 +1,4 @@
-// The camera's automatic framing (views.js fitPoints): where to stand, looking along a fixed
+// The camera's automatic framing (cameraRig.js fitPoints): where to stand, looking along a fixed
 // direction, so that a set of points fills both views. Pure (reads the camera's up, fov and
 // aspect; moves nothing).
 import * as THREE from 'three';
@@ -21,7 +21,7 @@ export function fitView(arrays, camera, viewDir) {
   const tv = Math.tan(THREE.MathUtils.degToRad(camera.fov) / 2) * 0.8;
   const th = tv * camera.aspect;
   // The view frame's axes as numbers: the loops below run over up to ~25,000 points (a
-  // 100,001-frame scene), and Vector3 calls made that a 40-ms task. The re-aiming passes read
+  // 100,001-frame scene), and Vector3 calls made that a long task. The re-aiming passes read
   // every `step`-th point (at most ~4,000 in all); the last pass, the fit itself, reads all.
   const total = arrays.reduce((n, a) => n + Math.floor(a.length / 3), 0);
   const coarse = Math.max(1, Math.ceil(total / 4000));
