@@ -1,13 +1,14 @@
-// The page's entry: starts the computing worker and asks it for the first scene, then loads the
-// rest of the page (main.js: three.js, lil-gui, the views — 690 KB of script). The worker loads
-// the wasm core and solves the first scene while this thread evaluates the rest and creates the
-// WebGL context (software WebGL: the context and its shaders take most of the first second).
+// The page's entry, and all it does is boot: start the computing worker and ask it for the first
+// scene, then load the rest of the page (app/app.js: three.js, lil-gui, the views). The worker
+// loads the wasm core and solves the first scene while this thread evaluates the rest and
+// creates the WebGL context. The folders under web/src and what each may import: see their
+// README.md files and eslint.config.js (FOLDERS).
 import { createClient } from './compute/client.js';
 import { readHash, loadSaved, newestOfTab, sceneText, setStorage } from './scene/storage.js';
 import { presetScene, DEFAULT_PRESET } from './scene/presets.js';
 import { isEmbed } from './teaching/embed.js';
 
-/** The client's callbacks, set by main.js; until then a busy change is picked up by main.js
+/** The client's callbacks, set by app/app.js; until then a busy change is picked up by main.js
  * (client.busy) and a restart goes unannounced (the client sends the first scene again). */
 const hooks = { onBusy: () => {}, onRestart: () => {} };
 const client = createClient({
