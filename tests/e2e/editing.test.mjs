@@ -4,8 +4,8 @@ import { test, beforeEach } from 'node:test';
 import assert from 'node:assert/strict';
 import { pageState, revision, waitForRecompute, choosePreset, useBrowser, editAndWait } from './harness.mjs';
 
-let server, browser, page, errors;
-useBrowser((s) => ({ server, browser, page, errors } = s), { open: true });
+let page, errors;
+useBrowser((s) => ({ page, errors } = s), { open: true });
 beforeEach(async () => {
   await choosePreset(page, 'sphere-plane');
 });
@@ -14,7 +14,6 @@ beforeEach(async () => {
 const edit = (action) => editAndWait(page, action);
 
 const zs = (xyz) => xyz.filter((_, i) => i % 3 === 2);
-const maxDiff = (a, b) => Math.max(...a.map((x, i) => Math.abs(x - b[i])));
 
 test('typing q = "z - 0.3" moves the curve and both sequences onto the plane z = 0.3', async () => {
   const before = await pageState(page);

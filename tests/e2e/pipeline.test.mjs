@@ -6,8 +6,8 @@ import { test, beforeEach } from 'node:test';
 import assert from 'node:assert/strict';
 import { choosePreset, useBrowser, editAndWait } from './harness.mjs';
 
-let server, browser, page, errors;
-useBrowser((s) => ({ server, browser, page, errors } = s), { open: true });
+let page, errors;
+useBrowser((s) => ({ page, errors } = s), { open: true });
 beforeEach(async () => {
   await choosePreset(page, 'sphere-plane');
 });

@@ -11,8 +11,8 @@ import {
   recordShownFrames,
 } from './harness.mjs';
 
-let server, browser, page, errors;
-useBrowser((s) => ({ server, browser, page, errors } = s), {
+let page, errors;
+useBrowser((s) => ({ page, errors } = s), {
   open: true,
   ready: (s) => choosePreset(s.page, 'sphere-plane'),
 });

@@ -14,8 +14,8 @@ import {
   useBrowser,
 } from './harness.mjs';
 
-let server, browser, page, errors;
-useBrowser((s) => ({ server, browser, page, errors } = s), { open: true });
+let page, errors;
+useBrowser((s) => ({ page, errors } = s), { open: true });
 
 const names = presetNames();
 

@@ -3,8 +3,8 @@ import { test, beforeEach } from 'node:test';
 import assert from 'node:assert/strict';
 import { pageState, revision, waitForRecompute, choosePreset, useBrowser } from './harness.mjs';
 
-let server, browser, page;
-useBrowser((s) => ({ server, browser, page } = s), { open: true });
+let page;
+useBrowser((s) => ({ page } = s), { open: true });
 beforeEach(async () => {
   await choosePreset(page, 'sphere-plane');
 });
