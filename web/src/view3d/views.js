@@ -46,6 +46,22 @@ function splitRects(w, h, stacked) {
   ];
 }
 
+/** Which of `rects` (CSS px of `canvas`) a client point is in, −1 for none; writes its
+ * normalised device coordinates there into `ndc`. */
+function viewAtIn(canvas, rects, clientX, clientY, ndc) {
+  const box = canvas.getBoundingClientRect();
+  const x = clientX - box.left;
+  const y = clientY - box.top;
+  for (let i = 0; i < rects.length; i++) {
+    const r = rects[i];
+    if (x >= r.x && x < r.x + r.w && y >= r.y && y < r.y + r.h) {
+      ndc.set(((x - r.x) / r.w) * 2 - 1, -((y - r.y) / r.h) * 2 + 1);
+      return i;
+    }
+  }
+  return -1;
+}
+
 /** `stacked(w, h)` says when the views stack (default: narrower than NARROW). `onRest()` is called
  * when the camera comes to rest after it moved (a drag and its damping, keys) or was framed again
  * after a resize: the page saves the view then (app.js). */
@@ -63,7 +79,10 @@ export function createViews(
   /** The drawing buffer's size `size` ({w, h, ratio}, null: to be set), the views' rects in CSS
    * px (`rects`, y down) and the clear colour. */
   const state = { size: null, clear: CLEAR };
-  const rects = splitRects(1, 1, false);
+  const rects = [
+    { x: 0, y: 0, w: 1, h: 1 },
+    { x: 0, y: 0, w: 1, h: 1 },
+  ];
   const MASKS = LAYERS.map(masks);
   const pipeline = createRenderPipeline(renderer, scene, camera, { mode, canvas, viewRects, masks: MASKS });
   pipeline.stats.renderer = rendererString;
@@ -106,22 +125,6 @@ export function createViews(
   new ResizeObserver(layout).observe(canvas);
   window.addEventListener('resize', layout);
   layout();
-
-  /** Which view (0 or 1) a client point is in, −1 for neither; writes its normalised device
-   * coordinates there into `ndc`. */
-  function viewAt(clientX, clientY, ndc) {
-    const box = canvas.getBoundingClientRect();
-    const x = clientX - box.left;
-    const y = clientY - box.top;
-    for (let i = 0; i < 2; i++) {
-      const r = rects[i];
-      if (x >= r.x && x < r.x + r.w && y >= r.y && y < r.y + r.h) {
-        ndc.set(((x - r.x) / r.w) * 2 - 1, -((y - r.y) / r.h) * 2 + 1);
-        return i;
-      }
-    }
-    return -1;
-  }
 
   /** Both views side by side, each `scale` × the on-screen size of the first view, on clear
    * colour `background` (default: the page's): a new 2D canvas. The page's canvas is restored. */
@@ -190,7 +193,9 @@ export function createViews(
     /** Draw both views now by one path (render/composited.js drawAs): for tools comparing them. */
     drawAs: (path) => pipeline.drawAs(path),
     rects,
-    viewAt,
+    /** Which view (0 or 1) a client point is in, −1 for neither; writes its normalised device
+     * coordinates there into `ndc`. */
+    viewAt: (clientX, clientY, ndc) => viewAtIn(canvas, rects, clientX, clientY, ndc),
     getView: rig.getView,
     setView: rig.setView,
   };
