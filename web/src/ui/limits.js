@@ -18,16 +18,9 @@ import {
   PLOT_COLORS,
 } from '../plots/plotkit.js';
 
-/** The limits typed in the form, in the scene file's keys. */
-const SCALAR = [
-  'speed',
-  'tangential_acceleration',
-  'normal_acceleration',
-  'acceleration',
-  'jerk',
-  'joint_speed',
-  'joint_acceleration',
-];
+/** The limits typed in the form as a list of numbers (per axis), in the scene file's keys; the
+ * others (speed, tangential_acceleration, normal_acceleration, acceleration, jerk, joint_speed,
+ * joint_acceleration) are one number each. */
 const VECTOR = ['axis_speed', 'axis_acceleration'];
 
 /** The quantities plotted against their limit: [limit key, KinematicsField, label, colour]. */
@@ -51,20 +44,77 @@ const LIMIT_NAMES = [
   'joint acceleration',
 ];
 
-export function createLimits(root, { onEdit, fit }) {
-  const inputs = [...root.querySelectorAll('[data-limit]')];
-  const summary = root.querySelector('#limits-summary');
-  const readout = root.querySelector('#fit-readout');
-  const lengthIn = root.querySelector('#fit-length');
-  const fastest = root.querySelector('#btn-fastest');
-  const kinFig = root.querySelector('#kin-graph');
-  const phaseFig = root.querySelector('#phase-graph');
-  const strip = document.getElementById('tl-violations');
-  let data = null; // {t, series: [[label, colour, ratios]], bad: Uint8Array}
-  let phase = null;
-  let cursorT = 0;
-  let fK = null;
+/** Frames over any limit in sequence `seq` (0 velocity, 1 linear), from the violations. */
+export function violationMask(bundle, seq) {
+  const L = bundle.limits;
+  if (!L) return null;
+  const V = layout.violation;
+  const m = new Uint8Array(bundle.count);
+  for (let i = 0; i + V.Stride <= L.violations.length; i += V.Stride) {
+    if (L.violations[i + V.Sequence] !== seq) continue;
+    for (let n = L.violations[i + V.FirstFrame]; n <= L.violations[i + V.LastFrame]; n++) m[n] = 1;
+  }
+  return m;
+}
 
+/** [first, last] of each run of set entries. */
+function runs(mask) {
+  const out = [];
+  for (let i = 0; i < mask.length; i++) {
+    if (!mask[i]) continue;
+    let j = i;
+    while (j + 1 < mask.length && mask[j + 1]) j++;
+    out.push([i, j]);
+    i = j;
+  }
+  return out;
+}
+
+/** The plotted series of the velocity sequence's kinematics `L.velocity` (layout.kinematics
+ * rows, `count` frames) against the limits `lim`: [[label, colour, value / limit per frame]]. */
+function seriesOf(L, lim, count) {
+  const K = layout.kinematics;
+  const series = [];
+  for (const [key, field, label, colour] of PLOTTED) {
+    const limit = lim[key];
+    if (!(typeof limit === 'number' && limit > 0)) continue;
+    const r = new Float64Array(count);
+    for (let n = 0; n < count; n++) r[n] = Math.abs(L.velocity[n * K.Stride + K[field]]) / limit;
+    series.push([label, colour, r]);
+  }
+  for (const [key, field, label] of [
+    ['joint_speed', 'JointRate', 'joint rate'],
+    ['joint_acceleration', 'JointAcc', 'joint accel.'],
+  ]) {
+    const limit = lim[key];
+    if (!(typeof limit === 'number' && limit > 0)) continue;
+    const r = new Float64Array(count);
+    for (let n = 0; n < count; n++) {
+      let m = 0;
+      for (let j = 0; j < 9; j++) m = Math.max(m, Math.abs(L.velocity[n * K.Stride + K[field] + j]));
+      r[n] = m / limit;
+    }
+    series.push([label, key === 'joint_speed' ? '#fff176' : '#ffab91', r]);
+  }
+  return series;
+}
+
+/** The summary line: per sequence, the limits exceeded and by how much. */
+function summaryOf(L) {
+  const V = layout.violation;
+  const worst = [new Map(), new Map()];
+  for (let i = 0; i + V.Stride <= L.violations.length; i += V.Stride) {
+    const w = worst[L.violations[i + V.Sequence]];
+    const k = L.violations[i + V.Limit];
+    w.set(k, Math.max(w.get(k) ?? 0, L.violations[i + V.MaxRatio]));
+  }
+  const say = (w) =>
+    [...w].map(([k, r]) => `${LIMIT_NAMES[k]} ×${r.toFixed(2)}`).join(', ') || 'within every limit';
+  return `Velocity: ${say(worst[0])}. Linear: ${say(worst[1])}.`;
+}
+
+/** The limit inputs ([data-limit]): onEdit on a change; returns `render(d, {whole})`. */
+function createLimitInputs(inputs, onEdit) {
   /** The limits object of the inputs (undefined when all are empty). */
   function fromInputs() {
     const out = {};
@@ -93,7 +143,7 @@ export function createLimits(root, { onEdit, fit }) {
 
   /** Show the draft's limits in the inputs (not the one being typed in, unless `whole`: see
    * panel.render). */
-  function render(d, { whole = false } = {}) {
+  return function render(d, { whole = false } = {}) {
     const l = d.limits && typeof d.limits === 'object' ? d.limits : {};
     const active = whole ? null : document.activeElement;
     for (const i of inputs) {
@@ -101,14 +151,21 @@ export function createLimits(root, { onEdit, fit }) {
       const v = l[i.dataset.limit];
       i.value = v === undefined ? '' : Array.isArray(v) ? v.join(', ') : String(v);
     }
-  }
+  };
+}
 
-  const plotK = createLayeredCanvas(root.querySelector('#plot-kin'), (ctx, w, h) => {
-    if (!data) return;
-    const { t, series, bad, duration } = data;
+/** The plot of value / limit per frame (1 = the limit, violating frames marked in red) with
+ * the cursor at the time shown. Returns {show(data), setTime(t)}; data: {t, series, bad,
+ * duration} or null. */
+function createKinematicsPlot(canvas) {
+  const state = { data: null, frame: null, cursorT: 0 };
+  const plot = createLayeredCanvas(canvas, (ctx, w, h) => {
+    if (!state.data) return;
+    const { t, series, bad, duration } = state.data;
     let hi = 1.2;
     for (const [, , r] of series) for (const x of r) if (Number.isFinite(x)) hi = Math.max(hi, x * 1.1);
-    fK = frameOf({ x: 34, y: 16, w: w - 42, h: h - 16 - 18 }, 0, duration, 0, hi);
+    const fK = frameOf({ x: 34, y: 16, w: w - 42, h: h - 16 - 18 }, 0, duration, 0, hi);
+    state.frame = fK;
     drawAxes(ctx, fK, { title: 'value / limit', xLabel: 't [s]' });
     ctx.save();
     ctx.setLineDash([4, 3]);
@@ -136,9 +193,25 @@ export function createLimits(root, { onEdit, fit }) {
       series.map(([label, colour]) => [`— ${label}`, colour]),
     );
   });
-  plotK.overlay = (ctx) => fK && drawCursor(ctx, fK, cursorT);
+  plot.overlay = (ctx) => state.frame && drawCursor(ctx, state.frame, state.cursorT);
+  return {
+    show(data) {
+      state.data = data;
+      if (data) plot.redraw();
+    },
+    setTime(t) {
+      state.cursorT = t;
+      if (state.data) plot.present();
+    },
+  };
+}
 
-  const plotP = createLayeredCanvas(root.querySelector('#plot-phase'), (ctx, w, h) => {
+/** The phase plane of a fit: ṡ against s, with the limit curve ṡ_max(s). Returns
+ * `show(phase)` (layout.phase rows). */
+function createPhasePlot(canvas) {
+  const state = { phase: null };
+  const plot = createLayeredCanvas(canvas, (ctx, w, h) => {
+    const { phase } = state;
     if (!phase) return;
     const P = layout.phase;
     const n = phase.length / P.Stride;
@@ -167,101 +240,60 @@ export function createLimits(root, { onEdit, fit }) {
       ['— fitted', PLOT_COLORS.velocity],
     ]);
   });
+  return (phase) => {
+    state.phase = phase;
+    plot.redraw();
+  };
+}
 
-  /** Frames over any limit in sequence `seq` (0 velocity, 1 linear), from the violations. */
-  function violationMask(bundle, seq) {
-    const L = bundle.limits;
-    if (!L) return null;
-    const V = layout.violation;
-    const m = new Uint8Array(bundle.count);
-    for (let i = 0; i + V.Stride <= L.violations.length; i += V.Stride) {
-      if (L.violations[i + V.Sequence] !== seq) continue;
-      for (let n = L.violations[i + V.FirstFrame]; n <= L.violations[i + V.LastFrame]; n++) m[n] = 1;
-    }
-    return m;
-  }
+/** The timeline's strip of violating stretches: one span per run of frames over a limit. */
+function stripSpans(bad, count) {
+  return runs(bad).map(([a, b]) => {
+    const span = document.createElement('span');
+    span.style.left = `${(100 * a) / Math.max(count - 1, 1)}%`;
+    span.style.width = `${Math.max((100 * (b - a + 1)) / Math.max(count - 1, 1), 0.4)}%`;
+    return span;
+  });
+}
+
+/** The limits section in `root`; `fit(length)` asks the worker for the fastest profile. */
+export function createLimits(root, { onEdit, fit }) {
+  const summary = root.querySelector('#limits-summary');
+  const readout = root.querySelector('#fit-readout');
+  const lengthIn = root.querySelector('#fit-length');
+  const kinFig = root.querySelector('#kin-graph');
+  const phaseFig = root.querySelector('#phase-graph');
+  const strip = document.getElementById('tl-violations');
+  const render = createLimitInputs([...root.querySelectorAll('[data-limit]')], onEdit);
+  const kin = createKinematicsPlot(root.querySelector('#plot-kin'));
+  const showPhase = createPhasePlot(root.querySelector('#plot-phase'));
 
   /** A new bundle: the plot, the summary and the timeline strip. */
   function setData(bundle, draft) {
     const L = bundle.limits;
     kinFig.hidden = !L;
     if (!L) {
-      data = null;
+      kin.show(null);
       summary.textContent = '';
       strip.replaceChildren();
       return;
     }
     const lim = draft.limits && typeof draft.limits === 'object' ? draft.limits : {};
-    const K = layout.kinematics;
-    const count = bundle.count;
-    const series = [];
-    for (const [key, field, label, colour] of PLOTTED) {
-      const limit = lim[key];
-      if (!(typeof limit === 'number' && limit > 0)) continue;
-      const r = new Float64Array(count);
-      for (let n = 0; n < count; n++) r[n] = Math.abs(L.velocity[n * K.Stride + K[field]]) / limit;
-      series.push([label, colour, r]);
-    }
-    for (const [key, field, label] of [
-      ['joint_speed', 'JointRate', 'joint rate'],
-      ['joint_acceleration', 'JointAcc', 'joint accel.'],
-    ]) {
-      const limit = lim[key];
-      if (!(typeof limit === 'number' && limit > 0)) continue;
-      const r = new Float64Array(count);
-      for (let n = 0; n < count; n++) {
-        let m = 0;
-        for (let j = 0; j < 9; j++) m = Math.max(m, Math.abs(L.velocity[n * K.Stride + K[field] + j]));
-        r[n] = m / limit;
-      }
-      series.push([label, key === 'joint_speed' ? '#fff176' : '#ffab91', r]);
-    }
     const bad = violationMask(bundle, 0);
-    data = { t: bundle.velocity.t, series, bad, duration: bundle.scene.duration };
-    plotK.redraw();
-    // Summary: per sequence, the limits exceeded and by how much.
-    const V = layout.violation;
-    const worst = [new Map(), new Map()];
-    for (let i = 0; i + V.Stride <= L.violations.length; i += V.Stride) {
-      const w = worst[L.violations[i + V.Sequence]];
-      const k = L.violations[i + V.Limit];
-      w.set(k, Math.max(w.get(k) ?? 0, L.violations[i + V.MaxRatio]));
-    }
-    const say = (w) =>
-      [...w].map(([k, r]) => `${LIMIT_NAMES[k]} ×${r.toFixed(2)}`).join(', ') || 'within every limit';
-    summary.textContent = `Velocity: ${say(worst[0])}. Linear: ${say(worst[1])}.`;
-    strip.replaceChildren(
-      ...runs(bad).map(([a, b]) => {
-        const span = document.createElement('span');
-        span.style.left = `${(100 * a) / Math.max(count - 1, 1)}%`;
-        span.style.width = `${Math.max((100 * (b - a + 1)) / Math.max(count - 1, 1), 0.4)}%`;
-        return span;
-      }),
-    );
+    const series = seriesOf(L, lim, bundle.count);
+    kin.show({ t: bundle.velocity.t, series, bad, duration: bundle.scene.duration });
+    summary.textContent = summaryOf(L);
+    strip.replaceChildren(...stripSpans(bad, bundle.count));
   }
 
-  /** [first, last] of each run of set entries. */
-  function runs(mask) {
-    const out = [];
-    for (let i = 0; i < mask.length; i++) {
-      if (!mask[i]) continue;
-      let j = i;
-      while (j + 1 < mask.length && mask[j + 1]) j++;
-      out.push([i, j]);
-      i = j;
-    }
-    return out;
-  }
-
-  fastest.addEventListener('click', async () => {
+  root.querySelector('#btn-fastest').addEventListener('click', async () => {
     readout.textContent = 'Fitting…';
     const t = lengthIn.value.trim();
     const length = t === '' ? undefined : Number(t);
     try {
       const f = await fit(length);
-      phase = f.phase;
       phaseFig.hidden = false;
-      plotP.redraw();
+      showPhase(f.phase);
       readout.textContent =
         `Fastest within the limits: ${f.duration.toFixed(4)} s over arc length ${f.length.toFixed(4)}` +
         (f.jerk ? ' (jerk-limited).' : '.');
@@ -274,10 +306,5 @@ export function createLimits(root, { onEdit, fit }) {
     }
   });
 
-  function setTime(t) {
-    cursorT = t;
-    if (data) plotK.present();
-  }
-
-  return { render, setData, setTime, violationMask };
+  return { render, setData, setTime: kin.setTime, violationMask };
 }
