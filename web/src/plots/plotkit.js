@@ -2,6 +2,7 @@
 // cursor lines as elements over it, nice axis ticks, axes with labels, and value↔pixel mapping.
 // PLOT_COLORS is the theme's (theme.js sets it); figures.js writes the same plots as SVG with
 // ticks/frameOf.
+import { formatTick } from '../base/format.js';
 
 export const PLOT_COLORS = {
   grid: 'rgba(255,255,255,0.08)',
@@ -17,58 +18,82 @@ export const PLOT_COLORS = {
 
 /** A canvas sized to its CSS box times devicePixelRatio. `draw(ctx, w, h)` paints what changes
  * only with the data; `overlay(place, w, h)` the cursor lines (drawCursor), which are elements
- * over the canvas rather than pixels in it: moving them redraws nothing. (Copying each plot's
- * static layer back to its canvas on every frame of playback cost software-rendered Chromium a
- * large part of the frame: five canvases; README, Performance, "Fluid without a GPU".)
- * Sized by a ResizeObserver, whose first call comes with the page's first layout, and first
- * painted then: sized and painted at once, the page's six plots read their layout while the
- * page was being built, a layout of the whole page each, and 100–170 ms of the main thread went
- * into them before the first 3D frame (profile of the start-up, issue 15). Later repaints are
- * at once (a heavy scene's plots are painted in tasks of their own, plots.js; all in one
- * animation frame, they made a long task of 60 ms). */
+ * over the canvas rather than pixels in it: moving them redraws nothing (copying each plot's
+ * static layer back to its canvas on every frame of playback costs a software-rendered browser
+ * a large part of the frame; docs/rendering-without-gpu.md). Sized by a ResizeObserver, whose
+ * first call comes with the page's first layout, and first painted then: sized and painted at
+ * once, each plot would read the layout of a page still being built, a layout of the whole page
+ * each, before the first 3D frame. Later repaints are at once (a heavy scene's plots are
+ * painted in tasks of their own, plots.js). */
 export function createLayeredCanvas(canvas, draw) {
   // Drawn by the CPU (willReadFrequently asks Chromium for a canvas not rasterised on the GPU):
   // without a GPU, the GPU canvas is drawn by SwiftShader in the same process and thread as the
-  // views and the page's compositing; a slider drag redrew 4.5 → 6.5 bundles a second with
-  // this (three alternating pairs of /tmp runs, 18–24 → 23–29 bundles in 4 s). With a GPU the
-  // plots are small enough for the CPU either way.
+  // views and the page's compositing, and a slider drag recomputes fewer scenes a second. With
+  // a GPU the plots are small enough for the CPU either way.
   const ctx = canvas.getContext('2d', { willReadFrequently: true });
   const host = canvas.parentElement;
   host.classList.add('plot-host');
-  let w = 1;
-  let h = 1;
-  let dpr = 1;
-  let sized = false; // by the ResizeObserver's first call
-  let at = { x: 0, y: 0 }; // the canvas's offset in its host, read when its size or data change
+  const state = {
+    w: 1,
+    h: 1,
+    dpr: 1,
+    sized: false, // by the ResizeObserver's first call
+    at: { x: 0, y: 0 }, // the canvas's offset in its host, read when its size or data change
+    overlay: null,
+  };
   function resize() {
-    dpr = Math.min(window.devicePixelRatio || 1, 2);
-    w = Math.max(canvas.clientWidth, 1);
-    h = Math.max(canvas.clientHeight, 1);
-    canvas.width = Math.round(w * dpr);
-    canvas.height = Math.round(h * dpr);
-    sized = true;
+    state.dpr = Math.min(window.devicePixelRatio || 1, 2);
+    state.w = Math.max(canvas.clientWidth, 1);
+    state.h = Math.max(canvas.clientHeight, 1);
+    canvas.width = Math.round(state.w * state.dpr);
+    canvas.height = Math.round(state.h * state.dpr);
+    state.sized = true;
     paint();
   }
   /** Repaint the canvas, then the cursors (call when the data changes); before the canvas is
    * sized, its first sizing paints it. */
   function redraw() {
-    if (sized) paint();
+    if (state.sized) paint();
   }
   function paint() {
-    at = { x: canvas.offsetLeft, y: canvas.offsetTop };
-    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    ctx.clearRect(0, 0, w, h);
-    draw(ctx, w, h);
+    state.at = { x: canvas.offsetLeft, y: canvas.offsetTop };
+    ctx.setTransform(state.dpr, 0, 0, state.dpr, 0, 0);
+    ctx.clearRect(0, 0, state.w, state.h);
+    draw(ctx, state.w, state.h);
     present();
   }
-  let overlay = null;
+  const cursors = createCursors(host, state);
+  /** Place the cursors where the overlay says (the canvas is not touched). */
+  function present() {
+    cursors.begin();
+    if (state.overlay) state.overlay(cursors.place, state.w, state.h);
+    cursors.end();
+  }
+  new ResizeObserver(resize).observe(canvas);
+  return {
+    redraw,
+    present,
+    set overlay(f) {
+      state.overlay = f;
+    },
+    /** The canvas's size in CSS px (measured now if the ResizeObserver has not yet). */
+    get size() {
+      if (!state.sized) resize();
+      return { w: state.w, h: state.h };
+    },
+  };
+}
+
+/** The cursor lines of a layered canvas: elements in `host`, reused from one present to the
+ * next; `canvas.at` is the canvas's offset in the host. */
+function createCursors(host, canvas) {
   const cursors = [];
   const written = []; // per cursor, the style values last written to it
-  let used = 0;
+  const state = { used: 0 };
   const place = {
     /** A vertical cursor line at x (in f's units) across f's plot rectangle. */
     line(f, x) {
-      let el = cursors[used];
+      let el = cursors[state.used];
       if (!el) {
         el = document.createElement('div');
         el.className = 'plot-cursor';
@@ -77,37 +102,26 @@ export function createLayeredCanvas(canvas, draw) {
         cursors.push(el);
         written.push({});
       }
-      const last = written[used];
-      used++;
+      const last = written[state.used];
+      state.used++;
       const px = Math.round(f.px(x));
       // Only what changed is written: a cursor moves in every frame of playback.
       const set = (key, value) => {
         if (last[key] !== value) el.style[key] = last[key] = value;
       };
-      set('transform', `translate(${at.x + px}px, ${at.y + f.rect.y}px)`);
+      set('transform', `translate(${canvas.at.x + px}px, ${canvas.at.y + f.rect.y}px)`);
       set('height', `${f.rect.h}px`);
       set('background', PLOT_COLORS.cursor);
       const hide = !(px >= f.rect.x - 1 && px <= f.rect.x + f.rect.w + 1);
       if (el.hidden !== hide) el.hidden = hide;
     },
   };
-  /** Place the cursors where the overlay says (the canvas is not touched). */
-  function present() {
-    used = 0;
-    if (overlay) overlay(place, w, h);
-    for (let i = used; i < cursors.length; i++) cursors[i].hidden = true;
-  }
-  new ResizeObserver(resize).observe(canvas);
   return {
-    redraw,
-    present,
-    set overlay(f) {
-      overlay = f;
-    },
-    /** The canvas's size in CSS px (measured now if the ResizeObserver has not yet). */
-    get size() {
-      if (!sized) resize();
-      return { w, h };
+    place,
+    begin: () => (state.used = 0),
+    /** Hide the cursors this present did not place. */
+    end() {
+      for (let i = state.used; i < cursors.length; i++) cursors[i].hidden = true;
     },
   };
 }
@@ -124,9 +138,6 @@ export function ticks(lo, hi, count = 5) {
     out.push(Math.abs(x) < step * 1e-9 ? 0 : x);
   return out;
 }
-
-const tickText = (x) =>
-  Math.abs(x) >= 1e4 || (x !== 0 && Math.abs(x) < 1e-2) ? x.toExponential(0) : String(+x.toFixed(3));
 
 /** A plot rectangle with data ranges: maps values to pixels and back. */
 export function frameOf(rect, x0, x1, y0, y1) {
@@ -161,7 +172,7 @@ export function drawAxes(ctx, f, { title = '', xLabel = '' } = {}) {
     ctx.moveTo(rect.x, py);
     ctx.lineTo(rect.x + rect.w, py);
     ctx.stroke();
-    ctx.fillText(tickText(y), rect.x - 4, py);
+    ctx.fillText(formatTick(y), rect.x - 4, py);
   }
   ctx.textAlign = 'center';
   ctx.textBaseline = 'top';
@@ -171,7 +182,7 @@ export function drawAxes(ctx, f, { title = '', xLabel = '' } = {}) {
     ctx.moveTo(px, rect.y);
     ctx.lineTo(px, rect.y + rect.h);
     ctx.stroke();
-    ctx.fillText(tickText(x), px, rect.y + rect.h + 3);
+    ctx.fillText(formatTick(x), px, rect.y + rect.h + 3);
   }
   ctx.strokeStyle = PLOT_COLORS.axis;
   ctx.strokeRect(rect.x + 0.5, rect.y + 0.5, rect.w, rect.h);
@@ -194,10 +205,10 @@ export function drawAxes(ctx, f, { title = '', xLabel = '' } = {}) {
 
 /** Add to the current path of `ctx` the polyline of plot frame `f` through the data points
  * (X[xo + i·xs], Y[yo + i·ys]), i < n, x not decreasing. A long series (more than 4 points
- * per pixel column: 100,000 frames) is drawn as what the eye sees of it, per pixel column its
- * first, lowest, highest and last point, in one pass over the typed arrays: the canvas would
- * otherwise spend seconds stroking a path of hundreds of thousands of vertices (found by the
- * soak, tests/soak: 15 s of a blocked page for a 100,000-frame scene). */
+ * per pixel column) is drawn as what the eye sees of it, per pixel column its first, lowest,
+ * highest and last point, in one pass over the typed arrays: the canvas would otherwise spend
+ * seconds stroking a path of hundreds of thousands of vertices (found by the soak, tests/soak,
+ * on a scene of 100,000 frames). */
 export function polyline(ctx, f, n, X, xo, xs, Y, yo, ys) {
   if (n < 1) return;
   const { rect } = f;
@@ -249,6 +260,22 @@ export function strokeSeries(ctx, f, data, stride, xi, yi, color, width = 1.5) {
   polyline(ctx, f, n, data, xi, stride, data, yi, stride);
   ctx.stroke();
   ctx.restore();
+}
+
+/** Every how many points a series is drawn as dots on plot frame `f` (n points): at most one
+ * dot per 3 px of the plot's width, so that dots on long sequences stay readable. */
+export const dotStride = (n, f) => Math.max(1, Math.ceil(n / (f.rect.w / 3)));
+
+/** Dots of radius r at (xs[i], ys[i]), thinned out by dotStride. */
+export function drawDots(ctx, f, xs, ys, color, r = 2) {
+  ctx.fillStyle = color;
+  const n = Math.min(xs.length, ys.length);
+  const step = dotStride(n, f);
+  for (let i = 0; i < n; i += step) {
+    ctx.beginPath();
+    ctx.arc(f.px(xs[i]), f.py(ys[i]), r, 0, 2 * Math.PI);
+    ctx.fill();
+  }
 }
 
 /** A vertical cursor line at data x. */
