@@ -1,5 +1,3 @@
-// base/: the page's pure helpers and constants, shared by every folder; base imports nothing.
-//
 // How the page writes numbers, one function per place a number is shown, so that the same kind
 // of number reads the same everywhere (the tour quotes the math panel and the error readout in
 // their own formats).

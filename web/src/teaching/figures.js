@@ -4,7 +4,8 @@
 // Δs and error plots (the error plot with a Taylor method or the three.js arc table) as one SVG
 // of text and path elements, on white — a parallel writer of plots.js's plots, with plotkit's
 // ticks and value↔pixel mapping.
-import { ticks, frameOf } from '../plots/plotkit.js';
+import { ticks, frameOf, dotStride } from '../plots/plotkit.js';
+import { formatTick as tickText } from '../base/format.js';
 import { layout } from '../compute/layout.js';
 import { CLEAR } from './theme.js';
 import { download } from '../ui/files.js';
@@ -119,8 +120,6 @@ const C = {
 const escXml = (t) =>
   String(t).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
 const n2 = (x) => (Math.round(x * 100) / 100).toString();
-const tickText = (x) =>
-  Math.abs(x) >= 1e4 || (x !== 0 && Math.abs(x) < 1e-2) ? x.toExponential(0) : String(+x.toFixed(3));
 
 function text(x, y, t, { anchor = 'start', size = 11, fill = C.text, weight = 400, baseline = 'auto' } = {}) {
   return (
@@ -179,7 +178,7 @@ function line(f, xs, ys, color, { width = 1.5, dash = '', steps = false } = {}) 
 /** Dots as one path of small squares-turned-circles (arcs). */
 function dots(f, xs, ys, color, r = 2) {
   const n = Math.min(xs.length, ys.length);
-  const step = Math.max(1, Math.ceil(n / (f.rect.w / 3)));
+  const step = dotStride(n, f);
   const d = [];
   for (let i = 0; i < n; i += step) {
     const x = f.px(xs[i]);

@@ -3,8 +3,8 @@
 // the math panel writes them. Every quoted number carries data-ref: the math panel cell it is
 // read from, or "#id" of the element that shows it (the status line, the error readout).
 import { layout } from '../compute/layout.js';
-import { fmt, vec, norm } from '../view3d/overlay.js';
-import { fmt as fmtError } from '../ui/panel.js';
+import { formatValue as fmt, formatError as fmtError } from '../base/format.js';
+import { vec, norm } from '../view3d/overlay.js';
 import { armText } from '../ui/status.js';
 
 const esc = (s) =>

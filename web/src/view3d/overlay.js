@@ -6,6 +6,7 @@ import * as THREE from 'three';
 import { LAYERS } from '../render/layers.js';
 import { onOverlayLayer } from '../render/contract.js';
 import { layout } from '../compute/layout.js';
+import { formatValue as fmt } from '../base/format.js';
 
 export const ARROW_COLORS = { gradG: 0x8c9eff, gradQ: 0x64ffda, k: 0xffffff, c: 0xff5252 };
 /** The arrows: kind and its field in layout.frame. */
@@ -16,13 +17,6 @@ const KINDS = [
   ['c', 'C'],
 ];
 
-/** How the panel writes a number (the tour quotes numbers the same way). */
-export const fmt = (x) => {
-  if (!Number.isFinite(x)) return String(x);
-  const a = Math.abs(x);
-  if (a !== 0 && (a < 1e-3 || a >= 1e5)) return x.toExponential(3);
-  return x.toFixed(4);
-};
 /** The panel's xyz triple at f[i..i+3], and its length. */
 export const vec = (f, i) => `(${fmt(f[i])}, ${fmt(f[i + 1])}, ${fmt(f[i + 2])})`;
 export const norm = (f, i) => fmt(Math.hypot(f[i], f[i + 1], f[i + 2]));
