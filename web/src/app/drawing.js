@@ -6,11 +6,11 @@ import { layout } from '../compute/layout.js';
 import { records, unreachedMask } from '../compute/records.js';
 
 /** A stage starts in a task of its own once the stages before it in this task took `sliceMs`:
- * a task then holds at most that and one stage. SLICE_MS for most bundles, whose stages take a
- * few ms each; HEAVY_SLICE_MS for bundles of more than HEAVY_COUNT samples per sequence, whose
- * heaviest stages (a 100,001-frame scene's markers of one sequence, a plot, the camera
- * framing) take 25–45 ms: at 20 ms a light stage and a heavy one shared a task of 50–70 ms.
- * (4 ms for every bundle drew fewer results a second while dragging a slider: 7.3 → 6.5.) */
+ * a task then holds at most that and one stage. SLICE_MS for most bundles, whose stages are
+ * light; HEAVY_SLICE_MS for bundles of more than HEAVY_COUNT samples per sequence, whose
+ * heaviest stages (one sequence's markers, a plot, the camera framing) are long enough that a
+ * light stage beside one would make a long task. A short slice for every bundle would draw
+ * fewer results a second while a slider is dragged. */
 export const SLICE_MS = 20;
 export const HEAVY_SLICE_MS = 4;
 export const HEAVY_COUNT = 20000;
@@ -21,9 +21,9 @@ const nextTask = () =>
   globalThis.scheduler?.yield ? globalThis.scheduler.yield() : new Promise((r) => setTimeout(r, 0));
 
 /** Run `stages` (functions) in order, yielding to the browser between them once a run of them
- * has taken SLICE_MS, so that a heavy scene (100,001 frames per sequence) does not hold the main
- * thread for one long task (issue 15: no long task over 50 ms; the soak's 200 ms). Stops, and
- * resolves false, when `superseded()` says a newer bundle is being drawn; else resolves true. */
+ * has taken `sliceMs`, so that a heavy scene (100,001 frames per sequence) does not hold the
+ * main thread for one long task. Stops, and resolves false, when `superseded()` says a newer
+ * bundle is being drawn; else resolves true. */
 export async function runInSlices(stages, superseded, sliceMs = SLICE_MS) {
   let t = performance.now();
   for (const stage of stages) {
@@ -44,10 +44,10 @@ export function markerRadius(b, markerSize) {
   return Math.min(Math.max(step * 0.2, b.radius * 0.005), b.radius * 0.02) * markerSize;
 }
 
-/** The markers of both sequences and the ghosts of bundle `b`, as stages (each sequence's
- * markers of a 100,001-frame scene take 25–30 ms: one stage for both was a long task), red
+/** The markers of both sequences and the ghosts of view model `b`, as stages (one per
+ * sequence: both in one stage is a long task for the largest scenes), red
  * where a target is out of the arm's reach or a frame over a limit (`violationMask(b, seq)`,
- * limits.js); `objects`: objects.js; `size()`: the display's marker size. Their radius is read
+ * ui/limits.js); `objects`: view3d/objects.js; `size()`: the display's marker size. Their radius is read
  * when the first stage runs, once the stages before have placed the bundle (b.radius). */
 export function markerStagesOf(b, objects, violationMask, size) {
   let r = 0;
@@ -58,8 +58,8 @@ export function markerStagesOf(b, objects, violationMask, size) {
     if (a) for (let i = 0; i < v.length; i++) v[i] |= a[i];
     return v;
   };
-  // The radius and the red samples, then the markers, per sequence: four stages (a
-  // 100,001-frame scene's markers of one sequence with them took 22–34 ms in one).
+  // The radius and the red samples, then the markers, per sequence: four stages (the largest
+  // scenes' red samples and markers of one sequence together are a long task).
   const masks = [];
   return [
     () => {

@@ -1,9 +1,9 @@
-// Where the page keeps the scene it shows and its view (state.js does the writing): the share
-// link in the URL and the saved view follow every drawn scene — at once after a pause, at most
-// every LINK_MS while scenes come in quick succession (a slider drag). Each history.replaceState
-// of the hash cost the browser process 18 ms of a drag frame (a 4-s drag of the default scene:
-// 38–44 → 49–55 frames without it; README "The drag"). A reload in between still gets the newest
-// scene: the tab keeps it with the links it wrote (state.js saveNewest, newestOfTab). A camera
+// Where the page keeps the scene it shows and its view (scene/storage.js does the writing): the
+// share link in the URL and the saved view follow every drawn scene — at once after a pause, at
+// most every LINK_MS while scenes come in quick succession (a slider drag): each
+// history.replaceState of the hash costs the browser process part of a drag frame. A reload in
+// between still gets the newest scene: the tab keeps it with the links it wrote
+// (scene/storage.js saveNewest, newestOfTab). A camera
 // change alone saves the view in localStorage only, after VIEW_MS (a timer must never overwrite
 // a link the user has just pasted).
 import { writeHash, saveView, forgetTabLinks } from '../scene/storage.js';
@@ -11,7 +11,7 @@ import { writeHash, saveView, forgetTabLinks } from '../scene/storage.js';
 export const LINK_MS = 500;
 const VIEW_MS = 250;
 
-/** `scene()` is the valid scene shown (or null), `view()` the view state (main.js viewState). */
+/** `scene()` is the valid scene shown (or null), `view()` the view state (app/viewState.js). */
 export function createPersistence({ scene, view }) {
   let viewTimer = 0;
   let linkTimer = 0;

@@ -2,7 +2,7 @@
 // evenly spread selection of records for framing the camera on long scenes.
 import { layout } from './layout.js';
 
-/** Records per sequence that frame the camera (main.js frameCamera). */
+/** Records per sequence that frame the camera (app/bundleDrawer.js frameCamera). */
 const FRAMING_RECORDS = 4000;
 
 /** Frames of arm poses `arm` (layout.arm records) whose target is out of reach. */

@@ -50,7 +50,7 @@ export function installDebugView(get) {
           knots: editor.knotClientPositions(),
           wasmMemory: current?.memory ?? 0,
           workerRestarts: client.restarts,
-          // The share link in the URL lags a drag by up to main.js LINK_MS.
+          // The share link in the URL lags a drag by up to app/persist.js LINK_MS.
           linkPending: get().linkPending(),
         };
       },

@@ -2,7 +2,7 @@
 // &view=<base64url of the view JSON>, the share link) and localStorage (the last valid scene,
 // the user's draft, which may hold an expression that does not parse yet, and the view). The
 // view is what is not part of the scene file: the camera, the current frame, the display
-// settings, the preset shown and which of box and arm the user set (see main.js viewState).
+// settings, the preset shown and which of box and arm the user set (see app/viewState.js).
 // Per tab (sessionStorage): the links it wrote last and its newest scene, for a reload while the
 // link lags a drag (writeHash). Nothing here ever clears localStorage; in embed mode
 // (setStorage(false)) nothing touches either storage.
@@ -65,7 +65,7 @@ export function readHash(hash = location.hash) {
 }
 
 /** Put a scene (and a view) in the URL without adding a history entry. The tab remembers the
- * last links it wrote (sessionStorage): main.js writes the link at most every LINK_MS while a
+ * last links it wrote (sessionStorage): app/persist.js writes the link at most every LINK_MS while a
  * drag goes on, and a reload of one of them takes the tab's newest scene instead (newestOfTab). */
 export function writeHash(scene, view = null) {
   const h = hashFor(scene, view);

@@ -10,7 +10,7 @@
 // without an answer. A scene is checked like a share link: the share-link size limit, then the
 // core's validator; a refused scene is answered with "error" and the scene shown stays. "frame"
 // is sent on every change of the frame shown (playing, seeking, a new scene), after "ready".
-// An embedded page never reads or writes this browser's saved scene (state.js setStorage).
+// An embedded page never reads or writes this browser's saved scene (scene/storage.js setStorage).
 import { hashFor, MAX_HASH_CHARS } from '../scene/storage.js';
 
 /** Steps of the tour (tour.js checks it has this many). */

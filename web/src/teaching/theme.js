@@ -2,7 +2,7 @@
 // unless the user chose one with the theme button (kept in localStorage, velocurve:theme) or an
 // embed asks with ?theme=light|dark. It sets <html data-theme> (the CSS in teach.css), the plot
 // colours (plotkit's PLOT_COLORS, then the plots are drawn again), the views' clear colour and
-// the palettes of objects.js and overlay.js. prefers-reduced-motion: the orbit has no inertia
+// the palettes of view3d/palette.js and view3d/overlay.js. prefers-reduced-motion: the orbit has no inertia
 // (teach.css drops the spinner's animation and the tour's transitions; nothing autoplays).
 // Printing: the light theme, the views as an image, and the scene as text (print.css rules in
 // teach.css), put back after printing.
