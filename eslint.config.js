@@ -13,7 +13,18 @@ import globals from 'globals';
 import importX from 'eslint-plugin-import-x';
 
 /** The folders of web/src, bottom-up: each may import itself and the folders before it. */
-export const FOLDERS = ['base', 'compute', 'scene', 'render', 'view3d', 'plots', 'ui', 'teaching', 'debug', 'app'];
+export const FOLDERS = [
+  'base',
+  'compute',
+  'scene',
+  'render',
+  'view3d',
+  'plots',
+  'ui',
+  'teaching',
+  'debug',
+  'app',
+];
 
 /** no-restricted-imports for a file in `folder`: every later folder is out of bounds. */
 function folderRule(folder) {
@@ -23,9 +34,9 @@ function folderRule(folder) {
       'error',
       {
         patterns: later.map((f) => ({
-            group: [`../${f}/*`, `**/src/${f}/*`],
-            message: `web/src/${folder}/ may not import web/src/${f}/ (see FOLDERS in eslint.config.js)`,
-          })),
+          group: [`../${f}/*`, `**/src/${f}/*`],
+          message: `web/src/${folder}/ may not import web/src/${f}/ (see FOLDERS in eslint.config.js)`,
+        })),
       },
     ],
   };
@@ -51,11 +62,15 @@ export default [
     plugins: { 'import-x': importX },
     settings: { 'import-x/resolver': { node: { extensions: ['.js'] } } },
     rules: {
-      'max-lines-per-function': ['error', { max: 150, skipBlankLines: false, skipComments: false, IIFEs: true }],
+      'max-lines-per-function': [
+        'error',
+        { max: 150, skipBlankLines: false, skipComments: false, IIFEs: true },
+      ],
       'no-restricted-syntax': [
         'error',
         {
-          selector: 'Program > VariableDeclaration[kind="let"], Program > ExportNamedDeclaration > VariableDeclaration[kind="let"]',
+          selector:
+            'Program > VariableDeclaration[kind="let"], Program > ExportNamedDeclaration > VariableDeclaration[kind="let"]',
           message: 'no module-level let: keep state in a named object',
         },
       ],

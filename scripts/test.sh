@@ -52,10 +52,10 @@ e2e() {
 
 step "setup (toolchain, npm ci, Chromium, wasm build)" bash scripts/setup.sh --browser
 step "a. unit tests of the page's pure parts (node --test tests/unit, no browser)" unit
-step "a. format + lint (cargo fmt, clippy -D warnings, prettier, eslint)" lint
-step "b. cargo test --workspace --all-features" cargo test --workspace --all-features --quiet
-step "c. wasm-pack test --headless --chrome rust/wasm" wasm_browser_tests
-step "d. vite build + browser end-to-end tests" e2e
-step "e. soak: 60 s of seeded random use with worker faults (seed 1; tests/soak)" node tests/soak/soak.mjs --seconds 60 --seed 1 --shrink-seconds 120 --out "${TMPDIR:-/tmp}/velocurve-soak-failure.json"
-step "f. benchmark harness smoke run (tiny sizes, no timing asserted)" node bench/run.mjs --smoke
+step "b. format + lint (cargo fmt, clippy -D warnings, prettier, eslint)" lint
+step "c. cargo test --workspace --all-features" cargo test --workspace --all-features --quiet
+step "d. wasm-pack test --headless --chrome rust/wasm" wasm_browser_tests
+step "e. vite build + browser end-to-end tests" e2e
+step "f. soak: 60 s of seeded random use with worker faults (seed 1; tests/soak)" node tests/soak/soak.mjs --seconds 60 --seed 1 --shrink-seconds 120 --out "${TMPDIR:-/tmp}/velocurve-soak-failure.json"
+step "g. benchmark harness smoke run (tiny sizes, no timing asserted)" node bench/run.mjs --smoke
 finish 0
