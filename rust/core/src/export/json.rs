@@ -29,53 +29,39 @@ use std::io::{self, Write};
 pub fn write(sol: &Solution, out: &mut impl Write) -> io::Result<()> {
     write!(out, "{{\"version\":1,\"method\":")?;
     value(out, &json!(sol.sampling.method.name()))?;
-    out.write_all(b",\"length\":")?;
-    num(out, sol.sampling.length)?;
+    field(out, "length", |o| num(o, sol.sampling.length))?;
     for (key, seq) in [("velocity", Sequence::Velocity), ("linear", Sequence::Linear)] {
-        write!(out, ",\"{key}\":[")?;
         let with_v = seq == Sequence::Velocity;
-        for (i, (s, k)) in sol.samples(seq).iter().zip(sol.kinematics_iter(seq)).enumerate() {
-            if i > 0 {
-                out.write_all(b",")?;
-            }
-            sample(out, s, &k, with_v)?;
-        }
-        out.write_all(b"]")?;
+        let samples = sol.samples(seq).iter().zip(sol.kinematics_iter(seq));
+        field(out, key, |o| list(o, samples, |o, (s, k)| sample(o, s, &k, with_v)))?;
     }
-    out.write_all(b",\"singular_points\":[")?;
-    for (i, p) in sol.sampling.singular_points.iter().enumerate() {
-        if i > 0 {
-            out.write_all(b",")?;
-        }
-        let point = json!({"p": p.p.to_array(), "s": p.s, "sigma": p.sigma, "crossing": p.crossing,
-            "crossings": p.crossings});
-        value(out, &point)?;
-    }
-    out.write_all(b"],\"arm\":{\"config\":")?;
+    field(out, "singular_points", |o| {
+        list(o, &sol.sampling.singular_points, |o, p| {
+            value(
+                o,
+                &json!({"p": p.p.to_array(), "s": p.s, "sigma": p.sigma, "crossing": p.crossing,
+                "crossings": p.crossings}),
+            )
+        })
+    })?;
+    out.write_all(b",\"arm\":{\"config\":")?;
     value(out, &sol.arm.config.to_json())?;
-    out.write_all(b",\"channels\":")?;
-    value(out, &json!(EULER_CHANNELS))?;
+    field(out, "channels", |o| value(o, &json!(EULER_CHANNELS)))?;
     for (key, seq) in [("velocity", Sequence::Velocity), ("linear", Sequence::Linear)] {
-        write!(out, ",\"{key}\":[")?;
-        for (i, p) in sol.poses(seq).iter().enumerate() {
-            if i > 0 {
-                out.write_all(b",")?;
-            }
-            pose(out, p)?;
-        }
-        out.write_all(b"]")?;
+        field(out, key, |o| list(o, sol.poses(seq), pose))?;
     }
-    out.write_all(b"},\"violations\":[")?;
-    for (i, v) in sol.violations().iter().enumerate() {
-        if i > 0 {
-            out.write_all(b",")?;
-        }
-        let w = &v.violation;
-        let run = json!({"sequence": v.sequence.name(), "limit": w.limit.name(),
-            "first_frame": w.first_frame, "last_frame": w.last_frame, "max": w.max});
-        value(out, &run)?;
-    }
-    out.write_all(b"]}\n")
+    out.write_all(b"}")?;
+    field(out, "violations", |o| {
+        list(o, sol.violations(), |o, v| {
+            let w = &v.violation;
+            value(
+                o,
+                &json!({"sequence": v.sequence.name(), "limit": w.limit.name(),
+                "first_frame": w.first_frame, "last_frame": w.last_frame, "max": w.max}),
+            )
+        })
+    })?;
+    out.write_all(b"}\n")
 }
 
 /// [`write()`] into a string (the same text, final newline included).
@@ -97,70 +83,70 @@ fn num(out: &mut impl Write, x: f64) -> io::Result<()> {
     serde_json::to_writer(out, &x).map_err(io::Error::from)
 }
 
-/// `[x,y,z]`.
-fn nums(out: &mut impl Write, xs: &[f64]) -> io::Result<()> {
+/// `,"name":` and the value `write_value` writes: a key of an object after its first.
+fn field<W: Write>(
+    out: &mut W,
+    name: &str,
+    write_value: impl FnOnce(&mut W) -> io::Result<()>,
+) -> io::Result<()> {
+    out.write_all(b",\"")?;
+    out.write_all(name.as_bytes())?;
+    out.write_all(b"\":")?;
+    write_value(out)
+}
+
+/// `[…]`: each of `items` written by `item`, separated by commas.
+fn list<W: Write, T>(
+    out: &mut W,
+    items: impl IntoIterator<Item = T>,
+    mut item: impl FnMut(&mut W, T) -> io::Result<()>,
+) -> io::Result<()> {
     out.write_all(b"[")?;
-    for (i, &x) in xs.iter().enumerate() {
+    for (i, x) in items.into_iter().enumerate() {
         if i > 0 {
             out.write_all(b",")?;
         }
-        num(out, x)?;
+        item(out, x)?;
     }
     out.write_all(b"]")
 }
 
+/// `[x,y,z]`.
+fn nums(out: &mut impl Write, xs: &[f64]) -> io::Result<()> {
+    list(out, xs, |o, &x| num(o, x))
+}
+
 /// Per joint, its 3 channels: `[[…],[…],[…]]`.
 fn per_joint(out: &mut impl Write, a: &[f64; 9]) -> io::Result<()> {
-    out.write_all(b"[")?;
-    for (i, c) in a.chunks_exact(3).enumerate() {
-        if i > 0 {
-            out.write_all(b",")?;
-        }
-        nums(out, c)?;
-    }
-    out.write_all(b"]")
+    list(out, a.chunks_exact(3), |o, c| nums(o, c))
 }
 
 fn sample(out: &mut impl Write, s: &Sample, k: &Kinematics, with_v: bool) -> io::Result<()> {
     out.write_all(b"{\"t\":")?;
     num(out, s.t)?;
-    out.write_all(b",\"s\":")?;
-    num(out, s.s)?;
-    out.write_all(b",\"p\":")?;
-    nums(out, &s.p.to_array())?;
+    field(out, "s", |o| num(o, s.s))?;
+    field(out, "p", |o| nums(o, &s.p.to_array()))?;
     if with_v {
-        out.write_all(b",\"v\":")?;
-        num(out, s.v)?;
-        out.write_all(b",\"residual\":")?;
-        num(out, s.residual)?;
+        field(out, "v", |o| num(o, s.v))?;
+        field(out, "residual", |o| num(o, s.residual))?;
     }
-    out.write_all(b",\"a_t\":")?;
-    num(out, k.a_t)?;
-    out.write_all(b",\"a_n\":")?;
-    num(out, k.a_n)?;
-    out.write_all(b",\"jerk\":")?;
-    nums(out, &k.jerk.to_array())?;
-    out.write_all(b",\"axis_v\":")?;
-    nums(out, &k.velocity.to_array())?;
-    out.write_all(b",\"axis_a\":")?;
-    nums(out, &k.acceleration.to_array())?;
-    out.write_all(b",\"joint_rate\":")?;
-    per_joint(out, &k.joint_rate)?;
-    out.write_all(b",\"joint_acc\":")?;
-    per_joint(out, &k.joint_acc)?;
+    field(out, "a_t", |o| num(o, k.a_t))?;
+    field(out, "a_n", |o| num(o, k.a_n))?;
+    field(out, "jerk", |o| nums(o, &k.jerk.to_array()))?;
+    field(out, "axis_v", |o| nums(o, &k.velocity.to_array()))?;
+    field(out, "axis_a", |o| nums(o, &k.acceleration.to_array()))?;
+    field(out, "joint_rate", |o| per_joint(o, &k.joint_rate))?;
+    field(out, "joint_acc", |o| per_joint(o, &k.joint_acc))?;
     out.write_all(b"}")
 }
 
 fn pose(out: &mut impl Write, p: &ArmPose) -> io::Result<()> {
     out.write_all(b"{\"shoulder\":")?;
     nums(out, &p.euler_deg[0])?;
-    out.write_all(b",\"elbow\":")?;
-    nums(out, &p.euler_deg[1])?;
-    out.write_all(b",\"wrist\":")?;
-    nums(out, &p.euler_deg[2])?;
+    field(out, "elbow", |o| nums(o, &p.euler_deg[1]))?;
+    field(out, "wrist", |o| nums(o, &p.euler_deg[2]))?;
     out.write_all(if p.reached { b",\"reached\":true" } else { b",\"reached\":false" })?;
-    out.write_all(b",\"distance\":")?;
-    num(out, p.distance)?;
+    field(out, "distance", |o| num(o, p.distance))?;
     out.write_all(b"}")
 }
 
