@@ -1,11 +1,13 @@
 //! `exact` through near-singular points and tight turns (issue #16), against the independent
 //! reference of `reference/mod.rs` (the ODE dp/ds = ±k(p), eq. 3, by adaptive Dormand–Prince).
 
+mod common;
 mod reference;
 
+use common::Rng;
 use reference::Reference;
 use velocurve_core::glam::DVec3;
-use velocurve_core::sampler::{sample, Sample, SampleSpec, Sampling};
+use velocurve_core::sampler::{sample, Sample, Sampling};
 use velocurve_core::Scene;
 
 /// Tolerance of the reference's local error control (the 1000-curve run uses 1e-15).
@@ -46,19 +48,7 @@ fn error_of(scene: &Scene, seq: &[Sample]) -> (f64, usize) {
 }
 
 fn sampling(scene: &Scene) -> Sampling {
-    sample(
-        &SampleSpec {
-            curve: scene.curve(),
-            start: scene.start,
-            reverse: scene.reverse,
-            speed: &scene.speed,
-            timing: scene.timing(),
-            method: scene.method,
-            max_step: scene.max_step(),
-        },
-        false,
-    )
-    .unwrap()
+    sample(&scene.sample_spec(), false).unwrap()
 }
 
 fn viviani(r: &str, fps: f64) -> Scene {
@@ -201,29 +191,6 @@ fn report_reference_convergence() {
     }
 }
 
-/// SplitMix64: a small deterministic generator for the random curves.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-    fn unit(&mut self) -> DVec3 {
-        loop {
-            let v = DVec3::new(self.range(-1.0, 1.0), self.range(-1.0, 1.0), self.range(-1.0, 1.0));
-            if v.length_squared() > 0.01 && v.length_squared() <= 1.0 {
-                return v.normalize();
-            }
-        }
-    }
-}
-
 /// A quadric by its coefficients of xx, xy, xz, yy, yz, zz, x, y, z, 1.
 fn quadric(c: &[f64; 10]) -> String {
     let t = ["x*x", "x*y", "x*z", "y*y", "y*z", "z*z", "x", "y", "z"];
@@ -315,16 +282,7 @@ enum Outcome {
 fn run_random(i: u64, duration: f64, tol: f64) -> Outcome {
     let text = random_scene(i, duration);
     let sc = Scene::from_json_str(&text).unwrap();
-    let spec = SampleSpec {
-        curve: sc.curve(),
-        start: sc.start,
-        reverse: sc.reverse,
-        speed: &sc.speed,
-        timing: sc.timing(),
-        method: sc.method,
-        max_step: sc.max_step(),
-    };
-    let s = match sample(&spec, false) {
+    let s = match sample(&sc.sample_spec(), false) {
         Ok(s) => s,
         Err(e) => return Outcome::Refused(e.to_string()),
     };

@@ -10,29 +10,9 @@ use proptest::prelude::*;
 use std::f64::consts::PI;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-/// splitmix64: deterministic random numbers for the exhaustive tests.
-struct Rng(u64);
-
-impl Rng {
-    fn f(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.f()
-    }
-    fn unit(&mut self) -> DVec3 {
-        loop {
-            let v = DVec3::new(self.range(-1.0, 1.0), self.range(-1.0, 1.0), self.range(-1.0, 1.0));
-            if (0.1..=1.0).contains(&v.length()) {
-                return v.normalize();
-            }
-        }
-    }
-}
+#[path = "../../tests/common/mod.rs"]
+mod common;
+use common::Rng;
 
 fn wide(mut cfg: ArmConfig) -> ArmConfig {
     cfg.limits = Limits { elbow: [0.0, 180.0], shoulder_cone: 180.0, wrist_cone: 180.0 };
@@ -252,10 +232,10 @@ fn limits_hold_on_random_targets() {
     let (mut reached, mut total) = (0, 0);
     for case in 0..300 {
         let mut cfg = ArmConfig::new(rng.unit() * rng.range(0.0, 3.0), [0.0; 3].map(|_| rng.range(0.1, 2.0)));
-        let lo = if rng.f() < 0.3 { 0.0 } else { rng.range(0.0, 60.0) };
+        let lo = if rng.next() < 0.3 { 0.0 } else { rng.range(0.0, 60.0) };
         cfg.limits = Limits {
             elbow: [lo, rng.range(lo, 180.0)],
-            shoulder_cone: if rng.f() < 0.2 { 180.0 } else { rng.range(0.0, 180.0) },
+            shoulder_cone: if rng.next() < 0.2 { 180.0 } else { rng.range(0.0, 180.0) },
             wrist_cone: rng.range(0.0, 180.0),
         };
         cfg.pole_is_point = case % 5 == 0;

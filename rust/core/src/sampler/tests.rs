@@ -10,8 +10,9 @@ fn ramp(v0: f64, v1: f64, d: f64) -> SpeedProfile {
     SpeedProfile::new(Interp::Linear, vec![Knot::new(0.0, v0), Knot::new(d, v1)]).unwrap()
 }
 
-fn run(c: &Curve, start: DVec3, sp: &SpeedProfile, fps: f64, d: f64, m: Method) -> Sampling {
-    let spec = SampleSpec {
+/// Forward along `c` from `start` at speed `sp` for `d` s at `fps` by `m`, in steps of at most 0.5.
+fn spec<'a>(c: &'a Curve, start: DVec3, sp: &'a SpeedProfile, fps: f64, d: f64, m: Method) -> SampleSpec<'a> {
+    SampleSpec {
         curve: c,
         start,
         reverse: false,
@@ -19,8 +20,11 @@ fn run(c: &Curve, start: DVec3, sp: &SpeedProfile, fps: f64, d: f64, m: Method) 
         timing: Timing { fps, duration: d },
         method: m,
         max_step: 0.5,
-    };
-    sample(&spec, false).unwrap()
+    }
+}
+
+fn run(c: &Curve, start: DVec3, sp: &SpeedProfile, fps: f64, d: f64, m: Method) -> Sampling {
+    sample(&spec(c, start, sp, fps, d, m), false).unwrap()
 }
 
 /// Sphere ∩ plane: the circle of radius 0.8; k at (0.8, 0, 0.6) is (0, −1, 0), so the point
@@ -139,18 +143,11 @@ fn negative_speed_moves_backwards_and_reverse_flips() {
     // s(2) = 0: back at the start.
     assert!((out.velocity.last().unwrap().p - DVec3::new(0.8, 0.0, 0.6)).length() < 1e-12);
     let sp = ramp(1.0, 1.0, 1.0);
-    let mut spec = SampleSpec {
-        curve: &c,
-        start: DVec3::new(0.8, 0.0, 0.6),
-        reverse: true,
-        speed: &sp,
-        timing: Timing { fps: 24.0, duration: 1.0 },
-        method: Method::Exact,
-        max_step: 0.5,
-    };
-    let rev = sample(&spec, false).unwrap();
-    spec.reverse = false;
-    let fwd = sample(&spec, false).unwrap();
+    let mut s = spec(&c, DVec3::new(0.8, 0.0, 0.6), &sp, 24.0, 1.0, Method::Exact);
+    s.reverse = true;
+    let rev = sample(&s, false).unwrap();
+    s.reverse = false;
+    let fwd = sample(&s, false).unwrap();
     let (a, b) = (rev.velocity.last().unwrap().p, fwd.velocity.last().unwrap().p);
     assert!((a.y + b.y).abs() < 1e-12 && (a.x - b.x).abs() < 1e-12);
 }
@@ -159,16 +156,7 @@ fn negative_speed_moves_backwards_and_reverse_flips() {
 fn sample_err(g: &str, q: &str, start: DVec3) -> String {
     let c = curve(g, q);
     let sp = ramp(1.0, 1.0, 1.0);
-    let spec = SampleSpec {
-        curve: &c,
-        start,
-        reverse: false,
-        speed: &sp,
-        timing: Timing { fps: 24.0, duration: 1.0 },
-        method: Method::Exact,
-        max_step: 0.5,
-    };
-    sample(&spec, false).unwrap_err().to_string()
+    sample(&spec(&c, start, &sp, 24.0, 1.0, Method::Exact), false).unwrap_err().to_string()
 }
 
 #[test]
@@ -246,16 +234,7 @@ fn preset(name: &str) -> crate::Scene {
 }
 
 fn sample_scene(sc: &crate::Scene, method: Method) -> Result<Sampling, Error> {
-    let spec = SampleSpec {
-        curve: sc.curve(),
-        start: sc.start,
-        reverse: sc.reverse,
-        speed: &sc.speed,
-        timing: sc.timing(),
-        method,
-        max_step: sc.max_step(),
-    };
-    sample(&spec, false)
+    sample(&SampleSpec { method, ..sc.sample_spec() }, false)
 }
 
 /// Issue #11: each singular point is listed once, with the number of times a sequence crosses

@@ -56,7 +56,7 @@ use crate::curve::Curve;
 use crate::ik::ArmConfig;
 use crate::mesh::{check_resolution, MAX_RESOLUTION};
 use crate::motion_limits::Limits;
-use crate::sampler::{Method, Timing};
+use crate::sampler::{Method, SampleSpec, Timing};
 use crate::speed::{Interp, SpeedProfile};
 use crate::surface::{EvalCounts, Surface};
 use crate::Error;
@@ -390,6 +390,20 @@ impl Scene {
 
     pub fn timing(&self) -> Timing {
         Timing { fps: self.fps, duration: self.duration }
+    }
+
+    /// What the sampler needs of the scene: its curve, start, direction, speed, timing, method
+    /// and [`Scene::max_step`].
+    pub fn sample_spec(&self) -> SampleSpec<'_> {
+        SampleSpec {
+            curve: self.curve(),
+            start: self.start,
+            reverse: self.reverse,
+            speed: &self.speed,
+            timing: self.timing(),
+            method: self.method,
+            max_step: self.max_step(),
+        }
     }
 }
 

@@ -29,7 +29,7 @@ use crate::kinematics::{sequence_kinematics, sequence_kinematics_iter, Kinematic
 use crate::mesh::{Mesh, Mesher};
 use crate::motion_limits::{violations, Violation};
 use crate::sampler::{
-    frame_errors, sample_counted, summarize, FrameError, Method, MethodErrors, Sample, SampleSpec, Sampling,
+    frame_errors, sample_counted, summarize, FrameError, Method, MethodErrors, Sample, Sampling,
 };
 use crate::scene::Scene;
 use crate::surface::EvalCounts;
@@ -183,19 +183,7 @@ impl Scene {
     ) -> Result<Solution, Error> {
         let c1 = *counts;
         let curve = self.curve();
-        let sampling = sample_counted(
-            &SampleSpec {
-                curve,
-                start: self.start,
-                reverse: self.reverse,
-                speed: &self.speed,
-                timing: self.timing(),
-                method: self.method,
-                max_step: self.max_step(),
-            },
-            true,
-            counts,
-        )?;
+        let sampling = sample_counted(&self.sample_spec(), true, counts)?;
         let c2 = *counts;
         let per_frame = match &sampling.exact {
             Some(exact) => frame_errors(curve, &sampling.velocity, exact, self.max_step()),
