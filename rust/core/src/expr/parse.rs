@@ -220,40 +220,30 @@ impl Parser<'_> {
         (self.ops.len() - 1) as u32
     }
 
-    fn expr(&mut self) -> Result<u32, ExprError> {
-        self.enter()?;
-        let mut a = self.term()?;
-        loop {
-            let f = if self.is_sym('+') {
-                Func2::Add
-            } else if self.is_sym('-') {
-                Func2::Sub
-            } else {
-                break;
-            };
+    /// A left-associative chain `operand (op operand)*`, `op` one of the symbols of `ops`.
+    fn chain(
+        &mut self,
+        ops: [(char, Func2); 2],
+        operand: fn(&mut Self) -> Result<u32, ExprError>,
+    ) -> Result<u32, ExprError> {
+        let mut a = operand(self)?;
+        while let Some(&(_, f)) = ops.iter().find(|(c, _)| self.is_sym(*c)) {
             self.next();
-            let b = self.term()?;
+            let b = operand(self)?;
             a = self.push(Op::F2(f, a, b));
         }
+        Ok(a)
+    }
+
+    fn expr(&mut self) -> Result<u32, ExprError> {
+        self.enter()?;
+        let a = self.chain([('+', Func2::Add), ('-', Func2::Sub)], Self::term)?;
         self.depth -= 1;
         Ok(a)
     }
 
     fn term(&mut self) -> Result<u32, ExprError> {
-        let mut a = self.unary()?;
-        loop {
-            let f = if self.is_sym('*') {
-                Func2::Mul
-            } else if self.is_sym('/') {
-                Func2::Div
-            } else {
-                break;
-            };
-            self.next();
-            let b = self.unary()?;
-            a = self.push(Op::F2(f, a, b));
-        }
-        Ok(a)
+        self.chain([('*', Func2::Mul), ('/', Func2::Div)], Self::unary)
     }
 
     fn unary(&mut self) -> Result<u32, ExprError> {
