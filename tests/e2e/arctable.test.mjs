@@ -8,6 +8,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import {
   openPage,
+  openPreset,
   pageState,
   choosePreset,
   useBrowser,
@@ -24,8 +25,7 @@ const ARC = 'three-arc';
 const chooseArc = (page) => editAndWait(page, () => page.getByLabel('Method').selectOption(ARC));
 
 test('three.js arc table on the circle: on the curve, off in time, exact ghosts, kept in the view', async () => {
-  const { page, errors } = await openPage(browser, server.url);
-  await choosePreset(page, 'sphere-plane');
+  const { page, errors } = await openPreset(browser, server.url, 'sphere-plane');
   const st = await chooseArc(page);
   assert.equal(st.scene.method, 'exact', 'the scene file keeps method exact');
   assert.equal(st.view.method, ARC, 'the page method is in the view');

@@ -6,22 +6,14 @@
 // 100,001-frame scene had long tasks of 270–650 ms while playing, bench/heavy.mjs --gl fallback.)
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { useBrowser } from './harness.mjs';
+import { useBrowser, evaluateCanvas } from './harness.mjs';
 
 let page, errors;
 useBrowser((s) => ({ page, errors } = s), { open: true });
 
 /** The canvas pixel near the top-left corner of the first view (the clear colour there). */
 const corner = () =>
-  page.evaluate(() => {
-    const gl = document.getElementById('gl');
-    const c = document.createElement('canvas');
-    c.width = gl.width;
-    c.height = gl.height;
-    const ctx = c.getContext('2d');
-    ctx.drawImage(gl, 0, 0);
-    return Array.from(ctx.getImageData(2, 2, 1, 1).data.subarray(0, 3));
-  });
+  evaluateCanvas(page, () => Array.from(window.__canvasImage('gl', 2, 2, 1, 1).data.subarray(0, 3)));
 
 test('a frame reaches the canvas only once the GPU finished it', async () => {
   await page.waitForFunction(() => window.__velocurveRender.stats.cacheReady, null, { timeout: 60000 });

@@ -7,7 +7,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { openPage, pageState, choosePreset, useBrowser, importFile } from './harness.mjs';
+import { openPreset, pageState, useBrowser, importFile } from './harness.mjs';
 
 const BAD = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../fixtures/bad');
 const EXPECT = JSON.parse(fs.readFileSync(path.join(BAD, 'expect.json'), 'utf8'));
@@ -16,8 +16,7 @@ let server, browser;
 useBrowser((s) => ({ server, browser } = s));
 
 test('every bad scene shows its message and keeps the last valid scene', async () => {
-  const { page, errors } = await openPage(browser, server.url);
-  await choosePreset(page, 'sphere-plane');
+  const { page, errors } = await openPreset(browser, server.url, 'sphere-plane');
   const valid = await pageState(page);
   const savedScene = () => page.evaluate(() => JSON.parse(localStorage.getItem('velocurve:v1')).scene);
   const saved = await savedScene();
@@ -55,8 +54,7 @@ test('every bad scene shows its message and keeps the last valid scene', async (
 });
 
 test('an over-long share link and an over-large file are refused with the limit named', async () => {
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'helix');
+  const { page } = await openPreset(browser, server.url, 'helix');
   const valid = await pageState(page);
   await page.goto(`${server.url}#scene=${'A'.repeat(250_000)}`);
   await page.reload();

@@ -5,7 +5,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
-import { useBrowser, openPage, pageState, choosePreset, THREE_DIR, E2E_DIR } from './harness.mjs';
+import { openPreset, download, useBrowser, pageState, THREE_DIR, E2E_DIR } from './harness.mjs';
 
 let server;
 let browser;
@@ -13,38 +13,21 @@ useBrowser((s) => ({ server, browser } = s), { mounts: { '/__three/': THREE_DIR,
 
 for (const preset of ['sphere-plane', 'arm-24fps', 'viviani']) {
   test(`BVHLoader: the exported hand tip follows the velocity samples (${preset})`, async () => {
-    const { page } = await openPage(browser, server.url);
-    await choosePreset(page, preset);
+    const { page } = await openPreset(browser, server.url, preset);
     const st = await pageState(page);
-    const [dl] = await Promise.all([
-      page.waitForEvent('download'),
-      page.getByRole('button', { name: 'Export BVH', exact: true }).click(),
-    ]);
+    const dl = await download(page, 'Export BVH');
     const text = fs.readFileSync(await dl.path(), 'utf8');
     const check = await browser.newPage();
     await check.goto(`${server.url}__test/bvh.html`);
     const got = await check.evaluate(async (bvh) => {
-      const THREE = await import('three');
       const { BVHLoader } = await import('three/addons/loaders/BVHLoader.js');
+      const { worldPath } = await import('/__test/clip.mjs');
       const { skeleton, clip } = new BVHLoader().parse(bvh);
       const root = skeleton.bones[0];
       const names = skeleton.bones.map((b) => b.name);
       const end = skeleton.bones.find((b) => b.name === 'ENDSITE');
-      const mixer = new THREE.AnimationMixer(root);
-      // Play once and hold the last frame: a looping action would wrap t = duration to frame 0.
-      const action = mixer.clipAction(clip);
-      action.setLoop(THREE.LoopOnce, 1);
-      action.clampWhenFinished = true;
-      action.play();
       const times = clip.tracks[0].times;
-      const tips = [];
-      const v = new THREE.Vector3();
-      for (let i = 0; i < times.length; i++) {
-        mixer.setTime(times[i]);
-        root.updateMatrixWorld(true);
-        end.getWorldPosition(v);
-        tips.push(v.x, v.y, v.z);
-      }
+      const tips = worldPath(root, clip, end);
       return { names, frames: times.length, dt: times[1] - times[0], tips };
     }, text);
     assert.deepEqual(got.names, ['shoulder', 'elbow', 'wrist', 'ENDSITE']);

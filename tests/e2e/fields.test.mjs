@@ -9,9 +9,11 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import {
   openPage,
+  openPreset,
   pageState,
   choosePreset,
   useBrowser,
+  scrubTo,
   editAndWait,
   importFile,
   shareUrl,
@@ -34,8 +36,7 @@ async function fieldState(page, input, key) {
 }
 
 test('fps 2000: the error sits at fps, other edits still apply, a reload keeps it, 24 clears it', async () => {
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'sphere-plane');
+  const { page } = await openPreset(browser, server.url, 'sphere-plane');
   const fps = page.getByLabel('fps', { exact: true });
   let st = await editAndWait(page, async () => {
     await fps.fill('2000');
@@ -76,8 +77,7 @@ test('fps 2000: the error sits at fps, other edits still apply, a reload keeps i
 });
 
 test('fps 0, duration −1 and a parameter typed as text are each reported at their field', async () => {
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'sphere-plane');
+  const { page } = await openPreset(browser, server.url, 'sphere-plane');
   const fps = page.getByLabel('fps', { exact: true });
   await editAndWait(page, async () => {
     await fps.fill('0');
@@ -104,8 +104,7 @@ test('fps 0, duration −1 and a parameter typed as text are each reported at th
 test('a refused import keeps the messages of the fields typed before it, parameters too', async () => {
   // Found by the soak (seed 6): the form went back to the draft after the refusal, rebuilding the
   // parameter rows after their messages were shown, so a parameter's message vanished.
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'sphere-plane');
+  const { page } = await openPreset(browser, server.url, 'sphere-plane');
   const r = page.getByLabel('r value', { exact: true });
   await editAndWait(page, () => r.fill('abc'));
   const before = await fieldState(page, r, 'params.r');
@@ -123,8 +122,7 @@ test('a refused import keeps the messages of the fields typed before it, paramet
 test('a preset replaces every field, also the one that still has the focus', async () => {
   // Found by the soak (seed 7): a preset chosen while the duration field kept the focus left the
   // typed duration in it, so the field disagreed with the scene until a reload.
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'sphere-plane');
+  const { page } = await openPreset(browser, server.url, 'sphere-plane');
   const dur = page.getByLabel(/^Duration/);
   await editAndWait(page, async () => {
     await dur.fill('0.5');
@@ -139,8 +137,7 @@ test('a preset replaces every field, also the one that still has the focus', asy
 });
 
 test('Space and Enter press the focused control; Space plays only from the views or the page', async () => {
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'sphere-plane');
+  const { page } = await openPreset(browser, server.url, 'sphere-plane');
   const math = page.locator('#math');
   const open = () => math.evaluate((el) => el.open);
   const was = await open();
@@ -164,8 +161,7 @@ test('Space and Enter press the focused control; Space plays only from the views
 });
 
 test('knots are selected, moved and typed from the keyboard', async () => {
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'sphere-plane'); // knots [0, 0.5], [2, 1.5]
+  const { page } = await openPreset(browser, server.url, 'sphere-plane'); // knots [0, 0.5], [2, 1.5]
   const editor = page.getByRole('figure').filter({ hasText: 'Speed profile' }).locator('canvas');
   await editor.focus();
   await page.keyboard.press(']'); // knot 0
@@ -210,12 +206,8 @@ test('knots are selected, moved and typed from the keyboard', async () => {
 });
 
 test('a share link and a reload keep the camera, the frame and the display settings', async () => {
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'torus-plane');
-  await page.getByRole('slider', { name: 'Frame' }).evaluate((el) => {
-    el.value = '17';
-    el.dispatchEvent(new Event('input', { bubbles: true }));
-  });
+  const { page } = await openPreset(browser, server.url, 'torus-plane');
+  await scrubTo(page, 17);
   await page.locator('#gl').focus();
   for (let i = 0; i < 4; i++) await page.keyboard.press('ArrowRight');
   await page.getByLabel('surface g').uncheck();

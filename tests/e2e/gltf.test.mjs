@@ -11,10 +11,10 @@ import path from 'node:path';
 import { execFileSync } from 'node:child_process';
 import { validateBytes } from 'gltf-validator';
 import {
+  openPreset,
+  download,
   useBrowser,
-  openPage,
   pageState,
-  choosePreset,
   presetNames,
   PRESET_DIR,
   THREE_DIR,
@@ -55,13 +55,9 @@ useBrowser((s) => ({ server, browser } = s), { mounts: { '/__three/': THREE_DIR,
 
 for (const preset of ['arm-24fps', 'viviani', 'sphere-plane']) {
   test(`GLTFLoader: each animation puts its arm's hand on every sample (${preset})`, async () => {
-    const { page, errors } = await openPage(browser, server.url);
-    await choosePreset(page, preset);
+    const { page, errors } = await openPreset(browser, server.url, preset);
     const st = await pageState(page);
-    const [dl] = await Promise.all([
-      page.waitForEvent('download'),
-      page.getByRole('button', { name: 'Export glTF', exact: true }).click(),
-    ]);
+    const dl = await download(page, 'Export glTF');
     assert.equal(dl.suggestedFilename(), 'velocurve.glb');
     const bytes = fs.readFileSync(await dl.path());
     const r = await validate(bytes);
@@ -71,8 +67,8 @@ for (const preset of ['arm-24fps', 'viviani', 'sphere-plane']) {
     const check = await browser.newPage();
     await check.goto(`${server.url}__test/bvh.html`);
     const got = await check.evaluate(async (b64) => {
-      const THREE = await import('three');
       const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
+      const { worldPath } = await import('/__test/clip.mjs');
       const data = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0)).buffer;
       const gltf = await new GLTFLoader().parseAsync(data, '');
       const { parser } = gltf;
@@ -93,27 +89,12 @@ for (const preset of ['arm-24fps', 'viviani', 'sphere-plane']) {
         )
           chain.push(o);
         const hand = chain[chain.length - 1];
-        const mixer = new THREE.AnimationMixer(gltf.scene);
-        const action = mixer.clipAction(clip);
-        action.setLoop(THREE.LoopOnce, 1);
-        action.clampWhenFinished = true;
-        action.play();
-        const times = clip.tracks[0].times;
-        const hands = [];
-        const v = new THREE.Vector3();
-        for (let i = 0; i < times.length; i++) {
-          mixer.setTime(times[i]);
-          gltf.scene.updateMatrixWorld(true);
-          hand.getWorldPosition(v);
-          hands.push(v.x, v.y, v.z);
-        }
         out.seqs[clip.name] = {
           chain: chain.map(nameOf),
           tracks: clip.tracks.map((t) => t.name.split('.').pop()),
-          times: Array.from(times),
-          hands,
+          times: Array.from(clip.tracks[0].times),
+          hands: worldPath(gltf.scene, clip, hand),
         };
-        mixer.stopAllAction();
       }
       out.meshes = parser.json.meshes.map((m) => m.name);
       out.extras = gltf.scene.userData.velocurve?.scene?.fps;

@@ -130,25 +130,39 @@ export function untilShown(page) {
   });
 }
 
+/** Runs in the page (installed by evaluateCanvas as window.__canvasImage): the pixels canvas `id`
+ * shows, copied into a 2D canvas, as the ImageData of the rectangle at (x, y) of w × h (default
+ * the whole canvas). */
+function canvasImage(id, x = 0, y = 0, w = undefined, h = undefined) {
+  const src = document.getElementById(id);
+  const c = document.createElement('canvas');
+  c.width = src.width;
+  c.height = src.height;
+  const ctx = c.getContext('2d');
+  ctx.drawImage(src, 0, 0);
+  return ctx.getImageData(x, y, w ?? c.width, h ?? c.height);
+}
+
+/** page.evaluate(fn, arg), with window.__canvasImage(id, x, y, w, h) (canvasImage) defined in the
+ * page first, for code there that reads what a canvas shows. */
+export async function evaluateCanvas(page, fn, arg) {
+  await page.evaluate(`window.__canvasImage = ${canvasImage}`);
+  return page.evaluate(fn, arg);
+}
+
 /** Count pixels of each view's half of the canvas that differ from the clear colour, once it
  * shows the current scene. */
 export async function nonBackgroundPixels(page) {
   await untilShown(page);
-  return page.evaluate(() => {
-    const src = document.getElementById('gl');
-    const c = document.createElement('canvas');
-    c.width = src.width;
-    c.height = src.height;
-    const ctx = c.getContext('2d');
-    ctx.drawImage(src, 0, 0);
-    const { data } = ctx.getImageData(0, 0, c.width, c.height);
+  return evaluateCanvas(page, () => {
+    const { data, width, height } = window.__canvasImage('gl');
     // The theme's clear colour (theme.js CLEAR).
     const bg = document.documentElement.dataset.theme === 'light' ? [0xf6, 0xf7, 0xf9] : [0x15, 0x17, 0x1c];
-    const half = Math.floor(c.width / 2);
+    const half = Math.floor(width / 2);
     const counts = [0, 0];
-    for (let y = 0; y < c.height; y++) {
-      for (let x = 0; x < c.width; x++) {
-        const i = 4 * (y * c.width + x);
+    for (let y = 0; y < height; y++) {
+      for (let x = 0; x < width; x++) {
+        const i = 4 * (y * width + x);
         // A pixel counts when it was drawn (opaque) and differs from the clear colour.
         const d = Math.abs(data[i] - bg[0]) + Math.abs(data[i + 1] - bg[1]) + Math.abs(data[i + 2] - bg[2]);
         if (data[i + 3] === 255 && d > 24) counts[x < half ? 0 : 1]++;
@@ -163,7 +177,6 @@ export function shotPath(name) {
   return path.join(SHOTS, name);
 }
 
-/** The page's read-only state (window.__velocurve.state): scene, positions, frame, … */
 /** Import `file` (a path, or {name, mimeType, buffer}) through the page's "Import scene" button. */
 export async function importFile(page, file) {
   const [chooser] = await Promise.all([
@@ -180,6 +193,7 @@ export async function shareUrl(page) {
   return page.url();
 }
 
+/** The page's read-only state (window.__velocurve.state): scene, positions, frame, … */
 export function pageState(page) {
   return page.evaluate(() => window.__velocurve.state);
 }
@@ -222,11 +236,36 @@ export async function editAndWait(page, action) {
   return pageState(page);
 }
 
+/** Move the timeline's Frame slider to `frame`, as a drag of it does (an input event). */
+export function scrubTo(page, frame) {
+  return page.getByRole('slider', { name: 'Frame' }).evaluate((el, value) => {
+    el.value = value;
+    el.dispatchEvent(new Event('input', { bubbles: true }));
+  }, String(frame));
+}
+
 /** Choose a preset scene in the page and wait until it is drawn. */
 export async function choosePreset(page, name) {
   const before = await revision(page);
   await page.getByLabel('Preset', { exact: true }).selectOption(name);
   await waitForRecompute(page, before);
+}
+
+/** Open the page (openPage) and choose preset `name` in it (choosePreset): {page, errors}. */
+export async function openPreset(browser, url, name, options) {
+  const opened = await openPage(browser, url, options);
+  await choosePreset(opened.page, name);
+  return opened;
+}
+
+/** Press the button named `buttonName` and return the download it starts (a playwright
+ * Download: suggestedFilename(), path()). */
+export async function download(page, buttonName) {
+  const [dl] = await Promise.all([
+    page.waitForEvent('download'),
+    page.getByRole('button', { name: buttonName, exact: true }).click(),
+  ]);
+  return dl;
 }
 
 /** The preset scene files shared by every test layer. */
@@ -240,14 +279,15 @@ export function presetNames() {
 }
 
 /** Register before/after hooks for one test file: a static server and a browser, and with
- * `open` a page already loaded. `set` receives {server, browser, page?, errors?}, then the
- * optional async `ready(s)` runs (one hook, so the order is certain). */
-export function useBrowser(set, { open = false, ready, mounts = {} } = {}) {
+ * `open` a page already loaded, with `preset` chosen in it. `set` receives {server, browser,
+ * page?, errors?}, then the optional async `ready(s)` runs (one hook, so the order is certain). */
+export function useBrowser(set, { open = false, preset, ready, mounts = {} } = {}) {
   const s = {};
   before(async () => {
     s.server = await startServer({ mounts });
     s.browser = await launch();
     if (open) Object.assign(s, await openPage(s.browser, s.server.url));
+    if (open && preset) await choosePreset(s.page, preset);
     set(s);
     if (ready) await ready(s);
   });

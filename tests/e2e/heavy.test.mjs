@@ -9,8 +9,8 @@ import os from 'node:os';
 import path from 'node:path';
 import {
   pageState,
-  choosePreset,
   useBrowser,
+  scrubTo,
   waitForRecompute,
   revision,
   recordShownFrames,
@@ -19,10 +19,7 @@ import {
 import { markerSamples, markerGeometry, MAX_MARKERS } from '../../web/src/view3d/objects.js';
 
 let page, errors;
-useBrowser((s) => ({ page, errors } = s), {
-  open: true,
-  ready: (s) => choosePreset(s.page, 'sphere-plane'),
-});
+useBrowser((s) => ({ page, errors } = s), { open: true, preset: 'sphere-plane' });
 
 /** A scene file of the sphere-plane preset at `fps` × `duration` with `method`. */
 function heavyFile(method, fps = 1000, duration = 100) {
@@ -103,15 +100,9 @@ test('100,001 frames: every frame reachable, playback keeps real time and says i
   const s = await page.evaluate(() => window.__velocurve.summary);
   assert.equal(s.count, 100001);
   assert.equal(await page.getByRole('slider', { name: 'Frame' }).getAttribute('max'), '100000');
-  await page.getByRole('slider', { name: 'Frame' }).evaluate((el) => {
-    el.value = '54321';
-    el.dispatchEvent(new Event('input', { bubbles: true }));
-  });
+  await scrubTo(page, 54321);
   assert.equal((await page.evaluate(() => window.__velocurve.summary)).frame, 54321);
-  await page.getByRole('slider', { name: 'Frame' }).evaluate((el) => {
-    el.value = '0';
-    el.dispatchEvent(new Event('input', { bubbles: true }));
-  });
+  await scrubTo(page, 0);
   await recordShownFrames(page);
   await page.getByRole('button', { name: 'Play', exact: true }).click();
   // Software WebGL on a loaded machine may take seconds for a frame: wait for a few.

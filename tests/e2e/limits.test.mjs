@@ -6,8 +6,8 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
   openPage,
+  openPreset,
   pageState,
-  choosePreset,
   useBrowser,
   editAndWait,
   waitForRecompute,
@@ -27,8 +27,7 @@ async function setLimit(page, key, text) {
 }
 
 test('limits → violations drawn; Fastest within limits → none, closed-form duration, phase plane', async () => {
-  const { page, errors } = await openPage(browser, server.url);
-  await choosePreset(page, 'sphere-plane'); // circle of radius 0.8, L = 2 over 2 s
+  const { page, errors } = await openPreset(browser, server.url, 'sphere-plane'); // circle of radius 0.8, L = 2 over 2 s
   await setLimit(page, 'normal_acceleration', '1');
   let st = await setLimit(page, 'tangential_acceleration', '0.8');
   assert.deepEqual(st.scene.limits, { normal_acceleration: 1, tangential_acceleration: 0.8 });

@@ -8,6 +8,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import {
   openPage,
+  openPreset,
   pageState,
   choosePreset,
   useBrowser,
@@ -79,8 +80,7 @@ for (const t of TYPED) {
 }
 
 test('the start marker and readout are where the motion starts, also after a parameter change', async () => {
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'sphere-plane');
+  const { page } = await openPreset(browser, server.url, 'sphere-plane');
   const st = await editAndWait(page, () =>
     page.getByLabel('r', { exact: true }).evaluate((el) => {
       el.value = '1.3';
@@ -121,8 +121,7 @@ test('the preset select shows the preset shown, Custom scene once edited, and af
 });
 
 test('a Taylor method shows the exact samples as ghosts and its error per frame', async () => {
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'sphere-plane');
+  const { page } = await openPreset(browser, server.url, 'sphere-plane');
   let st = await pageState(page);
   assert.equal(st.exact, null, 'exact: no ghosts');
   assert.equal(await page.locator('#err-graph').isVisible(), false);
@@ -138,8 +137,7 @@ test('a Taylor method shows the exact samples as ghosts and its error per frame'
 });
 
 test('Fit view frames the curve again after the camera was moved away', async () => {
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'torus-plane');
+  const { page } = await openPreset(browser, server.url, 'torus-plane');
   const framed = (await pageState(page)).view.camera;
   await page.locator('#gl').focus();
   for (let i = 0; i < 8; i++) await page.keyboard.press('-');
@@ -165,8 +163,7 @@ test('README screenshots are the ones the suite takes', () => {
 });
 
 test("Viviani's double point is listed once, crossed twice", async () => {
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'viviani');
+  const { page } = await openPreset(browser, server.url, 'viviani');
   for (const method of ['exact', 'taylor']) {
     if (method !== 'exact') await editAndWait(page, () => page.getByLabel('Method').selectOption(method));
     const status = await page.textContent('#status');

@@ -6,18 +6,23 @@ import {
   pageState,
   choosePreset,
   useBrowser,
+  scrubTo,
   revision,
   waitForRecompute,
   recordShownFrames,
 } from './harness.mjs';
 
 let page, errors;
-useBrowser((s) => ({ page, errors } = s), {
-  open: true,
-  ready: (s) => choosePreset(s.page, 'sphere-plane'),
-});
+useBrowser((s) => ({ page, errors } = s), { open: true, preset: 'sphere-plane' });
 
 const frame = async () => (await pageState(page)).frame;
+/** Type `fps` into the timeline's frames per second and wait for the recompute. */
+async function setFps(fps) {
+  const r = await revision(page);
+  await page.locator('[data-tl=fps]').fill(String(fps));
+  await page.locator('[data-tl=fps]').press('Enter');
+  await waitForRecompute(page, r);
+}
 const readout = () => page.locator('[data-tl=readout]').textContent();
 
 test('Play advances frames; the button is then named Pause and stops playback', async () => {
@@ -38,10 +43,7 @@ test('Play advances frames; the button is then named Pause and stops playback', 
 });
 
 test('arrow keys step one frame, Space plays and pauses', async () => {
-  await page.getByRole('slider', { name: 'Frame' }).evaluate((el) => {
-    el.value = '10';
-    el.dispatchEvent(new Event('input', { bubbles: true }));
-  });
+  await scrubTo(page, 10);
   assert.equal(await frame(), 10, 'the scrub slider sets the frame');
   await page.locator('body').click({ position: { x: 5, y: 5 } });
   await page.keyboard.press('ArrowRight');
@@ -81,14 +83,8 @@ test('the views keep their size while playing, also when frames are skipped', as
   // 120 frames/s over 3 s: more than any screen shows, so frames are skipped and the timeline
   // says so (timeline.js). That note, and the frame counter's digits, once widened the readout
   // until the timeline wrapped: the views shrank while playing and were redrawn at full cost.
-  const r = await revision(page);
-  await page.locator('[data-tl=fps]').fill('120');
-  await page.locator('[data-tl=fps]').press('Enter');
-  await waitForRecompute(page, r);
-  await page.getByRole('slider', { name: 'Frame' }).evaluate((el) => {
-    el.value = '0';
-    el.dispatchEvent(new Event('input', { bubbles: true }));
-  });
+  await setFps(120);
+  await scrubTo(page, 0);
   const box = () =>
     page.evaluate(() => {
       const size = (id) => {
@@ -227,10 +223,7 @@ test('a scene of more frames per second than a display shows lags when its anima
   // 240 fps: playback passes over frames however fast the drawing; with every animation frame
   // made to take 60 ms (over timeline.js SLOW_TICK_MS), the drawing lags as well.
   await choosePreset(page, 'sphere-plane');
-  const before = await revision(page);
-  await page.locator('[data-tl=fps]').fill('240');
-  await page.locator('[data-tl=fps]').press('Enter');
-  await waitForRecompute(page, before);
+  await setFps(240);
   await playLagging(60);
   assert.deepEqual(errors, []);
 });
@@ -239,14 +232,8 @@ test('a frame one slow draw made late is shown late, not skipped; playback keeps
   // 10 frames/s (100 ms apart) while every fourth animation frame is made to take 130 ms: such
   // a gap spans two frame boundaries 4 times in 10, though the frames come fast enough on
   // average (seen skipping frames 6 times in 3 s without the catch-up of timeline.js).
-  const r = await revision(page);
-  await page.locator('[data-tl=fps]').fill('10');
-  await page.locator('[data-tl=fps]').press('Enter');
-  await waitForRecompute(page, r);
-  await page.getByRole('slider', { name: 'Frame' }).evaluate((el) => {
-    el.value = '0';
-    el.dispatchEvent(new Event('input', { bubbles: true }));
-  });
+  await setFps(10);
+  await scrubTo(page, 0);
   await page.waitForFunction(() => window.__velocurveRender.stats.cacheReady, null, { timeout: 30000 });
   await page.evaluate(() => {
     window.__slow = true;

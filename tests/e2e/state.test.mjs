@@ -9,6 +9,8 @@ import path from 'node:path';
 import { BVHLoader } from 'three/addons/loaders/BVHLoader.js';
 import {
   openPage,
+  openPreset,
+  download,
   pageState,
   revision,
   waitForRecompute,
@@ -25,16 +27,12 @@ useBrowser((s) => ({ server, browser } = s));
 const edit = editAndWait;
 
 async function downloadText(page, buttonName) {
-  const [dl] = await Promise.all([
-    page.waitForEvent('download'),
-    page.getByRole('button', { name: buttonName, exact: true }).click(),
-  ]);
+  const dl = await download(page, buttonName);
   return { name: dl.suggestedFilename(), text: fs.readFileSync(await dl.path(), 'utf8') };
 }
 
 test('a reload, and a new visitor with the link, get the scene back from the URL hash', async () => {
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'sphere-plane');
+  const { page } = await openPreset(browser, server.url, 'sphere-plane');
   const st = await edit(page, () => page.getByLabel('q(x, y, z)', { exact: true }).fill('z - 0.3'));
   const url = await shareUrl(page);
   assert.match(
@@ -61,8 +59,7 @@ test('a reload, and a new visitor with the link, get the scene back from the URL
 });
 
 test('a reload in the middle of a drag, before the lagging link is written, keeps the newest scene', async () => {
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'sphere-plane');
+  const { page } = await openPreset(browser, server.url, 'sphere-plane');
   const r = page.getByLabel('r', { exact: true });
   const set = (v) =>
     r.evaluate((el, v) => {
@@ -103,8 +100,7 @@ test('a reload in the middle of a drag, before the lagging link is written, keep
 });
 
 test("a link of the tab's own taken again (a hash-only change) is what a reload shows", async () => {
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'helix');
+  const { page } = await openPreset(browser, server.url, 'helix');
   const helix = await shareUrl(page);
   const scene = (await pageState(page)).scene;
   await choosePreset(page, 'viviani');
@@ -132,8 +128,7 @@ test('Copy share link puts the URL with the scene on the clipboard', async () =>
 });
 
 test('a bad share link shows a message, falls back to the saved scene and keeps localStorage', async () => {
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'helix');
+  const { page } = await openPreset(browser, server.url, 'helix');
   const saved = await pageState(page);
   const store = await page.evaluate(() => localStorage.getItem('velocurve:v1'));
   assert.ok(store && JSON.parse(store).scene, 'the scene is saved');
@@ -157,8 +152,7 @@ test('a bad share link shows a message, falls back to the saved scene and keeps 
 });
 
 test('an invalid expression stays in its field across a reload, shown as invalid', async () => {
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'sphere-plane');
+  const { page } = await openPreset(browser, server.url, 'sphere-plane');
   const valid = await pageState(page);
   const g = page.getByLabel('g(x, y, z)', { exact: true });
   await edit(page, () => g.fill('x^2 + y^2 + z^2 - r^'));
@@ -179,8 +173,7 @@ test('an invalid expression stays in its field across a reload, shown as invalid
 });
 
 test('an exported scene imports back exactly, and exports the same text again', async () => {
-  const { page, errors } = await openPage(browser, server.url);
-  await choosePreset(page, 'torus-plane');
+  const { page, errors } = await openPreset(browser, server.url, 'torus-plane');
   await edit(page, () => page.getByLabel('Method').selectOption('taylor-projected'));
   const exported = await downloadText(page, 'Export scene');
   assert.match(exported.name, /\.json$/);
@@ -202,8 +195,7 @@ test('an exported scene imports back exactly, and exports the same text again', 
 });
 
 test('the samples export as CSV with one row per sample of each sequence', async () => {
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'sphere-plane');
+  const { page } = await openPreset(browser, server.url, 'sphere-plane');
   const st = await pageState(page);
   const { name, text } = await downloadText(page, 'Export samples (CSV)');
   assert.match(name, /\.csv$/);
@@ -219,8 +211,7 @@ test('the samples export as CSV with one row per sample of each sequence', async
 });
 
 test('the exported BVH loads with three.js BVHLoader', async (t) => {
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'arm-24fps');
+  const { page } = await openPreset(browser, server.url, 'arm-24fps');
   const st = await pageState(page);
   if (!st.hasBvh) {
     t.skip('the wasm core in web/pkg has no bvh() yet');
@@ -242,8 +233,7 @@ test('the exported BVH loads with three.js BVHLoader', async (t) => {
 test('after an orbit the camera saved at rest is the camera shown from then on', async () => {
   // Found by the soak (seed 9): OrbitControls' damping has a tail below its change threshold
   // that kept moving the camera after the page had saved it at rest.
-  const { page } = await openPage(browser, server.url);
-  await choosePreset(page, 'sphere-plane');
+  const { page } = await openPreset(browser, server.url, 'sphere-plane');
   const box = await page.locator('#gl').boundingBox();
   const [x, y] = [box.x + box.width * 0.7, box.y + box.height * 0.5];
   await page.mouse.move(x, y);

@@ -4,7 +4,15 @@
 // autoplays.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { openPage, pageState, nonBackgroundPixels, useBrowser, shotPath, untilShown } from './harness.mjs';
+import {
+  openPage,
+  pageState,
+  nonBackgroundPixels,
+  useBrowser,
+  shotPath,
+  untilShown,
+  evaluateCanvas,
+} from './harness.mjs';
 
 let server, browser;
 useBrowser((s) => ({ server, browser } = s));
@@ -15,22 +23,10 @@ async function looks(page) {
   // After the next drawn frame (the views draw in the animation loop), once it is on the canvas.
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
   await untilShown(page);
-  return page.evaluate(() => {
-    const src = document.getElementById('gl');
-    const c = document.createElement('canvas');
-    c.width = src.width;
-    c.height = src.height;
-    const ctx = c.getContext('2d');
-    ctx.drawImage(src, 0, 0);
-    const corner = Array.from(ctx.getImageData(2, 2, 1, 1).data.subarray(0, 3));
-    const plot = document.getElementById('plot-v');
-    const p = document.createElement('canvas');
-    p.width = plot.width;
-    p.height = plot.height;
-    const pctx = p.getContext('2d');
-    pctx.drawImage(plot, 0, 0);
+  return evaluateCanvas(page, () => {
+    const corner = Array.from(window.__canvasImage('gl', 2, 2, 1, 1).data.subarray(0, 3));
     // The brightest drawn pixel of the plot: light ink on the dark theme, dark ink on light.
-    const d = pctx.getImageData(0, 0, p.width, p.height).data;
+    const d = window.__canvasImage('plot-v').data;
     let ink = 0;
     let minInk = 765;
     for (let i = 0; i < d.length; i += 4) {

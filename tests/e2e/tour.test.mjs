@@ -5,7 +5,7 @@
 // was (scene, view: camera, frame, display, preset), also from the middle of the tour.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { openPage, pageState, choosePreset, useBrowser, editAndWait, shotPath } from './harness.mjs';
+import { openPreset, pageState, useBrowser, editAndWait, shotPath } from './harness.mjs';
 
 let server, browser;
 useBrowser((s) => ({ server, browser } = s));
@@ -88,8 +88,7 @@ async function runTour(page, label) {
 
 for (const preset of ['sphere-plane', 'viviani', 'helix']) {
   test(`tour on ${preset}: ten steps with the math panel's numbers, Esc restores the page`, async () => {
-    const { page, errors } = await openPage(browser, server.url);
-    await choosePreset(page, preset);
+    const { page, errors } = await openPreset(browser, server.url, preset);
     await page.getByRole('slider', { name: 'Frame' }).fill('7');
     await idle(page);
     const before = await pageState(page);
@@ -118,8 +117,7 @@ for (const preset of ['sphere-plane', 'viviani', 'helix']) {
 }
 
 test('tour on a typed scene; Esc in the middle (method taylor shown) restores method exact', async () => {
-  const { page, errors } = await openPage(browser, server.url);
-  await choosePreset(page, 'sphere-plane');
+  const { page, errors } = await openPreset(browser, server.url, 'sphere-plane');
   await editAndWait(page, () => page.getByLabel('q(x, y, z)', { exact: true }).fill('z - 0.3*x'));
   await idle(page);
   const before = await pageState(page);
