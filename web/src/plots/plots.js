@@ -93,6 +93,23 @@ function paintSpeed(ctx, w, h, data) {
   return f;
 }
 
+/** Stroke, 1.5 px wide in `color`, the path `trace()` makes; only inside rectangle `clip`
+ * when given. */
+function strokePath(ctx, color, trace, clip = null) {
+  ctx.save();
+  if (clip) {
+    ctx.beginPath();
+    ctx.rect(clip.x, clip.y, clip.w, clip.h);
+    ctx.clip();
+  }
+  ctx.strokeStyle = color;
+  ctx.lineWidth = 1.5;
+  ctx.beginPath();
+  trace();
+  ctx.stroke();
+  ctx.restore();
+}
+
 /** Δs per frame of both sequences, as steps (frame i's Δs from tᵢ to tᵢ₊₁). */
 function paintChords(ctx, w, h, data) {
   const { chordV, chordL, tV, duration, chordMax: m } = data;
@@ -102,23 +119,19 @@ function paintChords(ctx, w, h, data) {
     [chordL, PLOT_COLORS.linear],
     [chordV, PLOT_COLORS.velocity],
   ]) {
-    ctx.save();
-    ctx.strokeStyle = color;
-    ctx.lineWidth = 1.5;
-    ctx.beginPath();
-    if (c.length <= 2 * f.rect.w) {
-      for (let i = 0; i < c.length; i++) {
-        const y = f.py(c[i]);
-        if (i === 0) ctx.moveTo(f.px(tV[i]), y);
-        else ctx.lineTo(f.px(tV[i]), y);
-        ctx.lineTo(f.px(tV[i + 1]), y);
+    strokePath(ctx, color, () => {
+      if (c.length <= 2 * f.rect.w) {
+        for (let i = 0; i < c.length; i++) {
+          const y = f.py(c[i]);
+          if (i === 0) ctx.moveTo(f.px(tV[i]), y);
+          else ctx.lineTo(f.px(tV[i]), y);
+          ctx.lineTo(f.px(tV[i + 1]), y);
+        }
+      } else {
+        // More frames than pixels: the steps are too narrow to see; draw the values.
+        polyline(ctx, f, c.length, tV, 0, 1, c, 0, 1);
       }
-    } else {
-      // More frames than pixels: the steps are too narrow to see; draw the values.
-      polyline(ctx, f, c.length, tV, 0, 1, c, 0, 1);
-    }
-    ctx.stroke();
-    ctx.restore();
+    });
   }
   drawLegend(ctx, f, [
     ['— linear', PLOT_COLORS.linear],
@@ -156,16 +169,7 @@ function paintErrors(ctx, w, h, data) {
     [logP, PLOT_COLORS.velocity],
     [logS, PLOT_COLORS.curve],
   ]) {
-    ctx.save();
-    ctx.beginPath();
-    ctx.rect(f.rect.x, f.rect.y, f.rect.w, f.rect.h);
-    ctx.clip();
-    ctx.strokeStyle = color;
-    ctx.lineWidth = 1.5;
-    ctx.beginPath();
-    polyline(ctx, f, a.length, errT, 0, 1, series(a), 0, 1);
-    ctx.stroke();
-    ctx.restore();
+    strokePath(ctx, color, () => polyline(ctx, f, a.length, errT, 0, 1, series(a), 0, 1), f.rect);
   }
   drawLegend(ctx, f, [
     ['— position', PLOT_COLORS.velocity],
