@@ -88,24 +88,19 @@ export function makeKernels(spec) {
         return s;
       },
     },
-    {
-      name: 'sample_exact',
+    // The exact march to each sequence's arc-length targets.
+    ...[
+      ['sample_exact', vel],
+      ['sample_linear', lin],
+    ].map(([name, targets]) => ({
+      name,
       unit: 'sample',
       count: frames,
       run() {
-        marchTo(curve, marcher, st0, vel, positions, residuals);
+        marchTo(curve, marcher, st0, targets, positions, residuals);
         return sampleSum();
       },
-    },
-    {
-      name: 'sample_linear',
-      unit: 'sample',
-      count: frames,
-      run() {
-        marchTo(curve, marcher, st0, lin, positions, residuals);
-        return sampleSum();
-      },
-    },
+    })),
     {
       name: 'sample_taylor',
       unit: 'sample',
