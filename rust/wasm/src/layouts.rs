@@ -1,5 +1,5 @@
 //! The enums JavaScript imports by name: which sequence, method and surface, and the offsets of
-//! every flat buffer a [`Bundle`] or `Fitted` hands out, after
+//! every flat buffer of [`Bundle::pack`] or `Fitted`, after
 //! rapier's `DebugRenderBuffers` (see the crate docs).
 
 #[cfg(doc)]
@@ -68,9 +68,10 @@ pub enum SurfaceId {
     Q = 1,
 }
 
-/// Offsets into [`Bundle::frames`], per frame: the point, the gradients, the travel tangent k
-/// (eq. 3), the curvature vector c (eq. 5), the three terms of eq. (10) (vT·k, ½(vT)²·c,
-/// ½v̇T²·k) as xyz triples, then σ, v, v̇, T, t, s and the residual. `Stride` numbers a frame.
+/// Offsets into a sequence's `frames` in [`Bundle::pack`] (and [`Bundle::frames`]), per frame: the
+/// point, the gradients, the travel tangent k (eq. 3), the curvature vector c (eq. 5), the three
+/// terms of eq. (10) (vT·k, ½(vT)²·c, ½v̇T²·k) as xyz triples, then σ, v, v̇, T, t, s and the
+/// residual. `Stride` numbers a frame.
 #[wasm_bindgen]
 #[derive(Clone, Copy, Debug)]
 pub enum FrameField {
@@ -92,8 +93,9 @@ pub enum FrameField {
     Stride = 31,
 }
 
-/// Offsets into [`Bundle::arm`], per frame: shoulder, elbow, wrist and hand tip (xyz), then
-/// reached (1 or 0) and the distance from the tip to the target.
+/// Offsets into a sequence's `arm` in [`Bundle::pack`] (and [`Bundle::arm`]), per frame: shoulder,
+/// elbow, wrist and hand tip (xyz), then reached (1 or 0) and the distance from the tip to the
+/// target.
 #[wasm_bindgen]
 #[derive(Clone, Copy, Debug)]
 pub enum ArmField {
@@ -106,7 +108,7 @@ pub enum ArmField {
     Stride = 14,
 }
 
-/// Offsets into [`Bundle::speed_curve`], per point: t, v, v̇ and s(t) − s(0) (eq. 6).
+/// Offsets into `speed` in [`Bundle::pack`], per point: t, v, v̇ and s(t) − s(0) (eq. 6).
 #[wasm_bindgen]
 #[derive(Clone, Copy, Debug)]
 pub enum SpeedField {
@@ -117,7 +119,7 @@ pub enum SpeedField {
     Stride = 4,
 }
 
-/// Offsets into [`Bundle::singular_points`], per point: xyz, the arc length where it is first
+/// Offsets into `singular` in [`Bundle::pack`], per point: xyz, the arc length where it is first
 /// met, σ there, 1 when the crossing rule was applied (σ reached 0: a true crossing) or 0 for a
 /// near passage followed round, and how many times a sequence passes it.
 #[wasm_bindgen]
@@ -131,7 +133,7 @@ pub enum SingularField {
     Stride = 7,
 }
 
-/// Offsets into [`Bundle::frame_errors`], per frame of the velocity sequence: the method's
+/// Offsets into `frameErrors` in [`Bundle::pack`], per frame of the velocity sequence: the method's
 /// position error |p − p_exact| and timing error (arc length to the exact sample).
 #[wasm_bindgen]
 #[derive(Clone, Copy, Debug)]
@@ -141,10 +143,11 @@ pub enum ErrorField {
     Stride = 2,
 }
 
-/// Offsets into [`Bundle::kinematics`], per frame (see `velocurve_core::kinematics`):
-/// velocity ṗ = v k, acceleration p̈ = v̇ k + v² c and jerk d³p/dt³ (xyz each, i.e. per axis),
-/// a_t = v̇, a_n = v²|c|, |p̈|, |jerk|, |ṗ|, then the 9 joint channels' angles (degrees,
-/// unwrapped), rates (deg/s) and accelerations (deg/s²), each 3 joints × the BVH channels.
+/// Offsets into `limits.velocity` and `limits.linear` in [`Bundle::pack`], per frame (see
+/// `velocurve_core::kinematics`): velocity ṗ = v k, acceleration p̈ = v̇ k + v² c and jerk d³p/dt³
+/// (xyz each, i.e. per axis), a_t = v̇, a_n = v²|c|, |p̈|, |jerk|, |ṗ|, then the 9 joint channels'
+/// angles (degrees, unwrapped), rates (deg/s) and accelerations (deg/s²), each 3 joints × the BVH
+/// channels.
 #[wasm_bindgen]
 #[derive(Clone, Copy, Debug)]
 pub enum KinematicsField {
@@ -177,9 +180,10 @@ pub enum Limit {
     JointAcceleration = 8,
 }
 
-/// Offsets into [`Bundle::violations`], per run of consecutive frames over one limit: the
-/// [`Sequence`], the [`Limit`], the first and last frame, the largest value (for per-axis and
-/// joint limits: the worst component's, in its own units) and the largest value / limit.
+/// Offsets into `limits.violations` in [`Bundle::pack`], per run of consecutive frames over one
+/// limit: the [`Sequence`], the [`Limit`], the first and last frame, the largest value (for
+/// per-axis and joint limits: the worst component's, in its own units) and the largest value /
+/// limit.
 #[wasm_bindgen]
 #[derive(Clone, Copy, Debug)]
 pub enum ViolationField {
@@ -192,9 +196,9 @@ pub enum ViolationField {
     Stride = 6,
 }
 
-/// Offsets into `Fitted.phasePlane()` (feature `fit`), per grid point: s, the maximum velocity curve
-/// ṡ_max(s) (each point's limits alone), the controllable ṡ (the fastest from which rest at the
-/// end is reachable, second order) and the fitted ṡ(s).
+/// Offsets into `Fitted.phasePlane()` (feature `fit`), per grid point: s, the maximum velocity
+/// curve ṡ_max(s) (each point's limits alone), the controllable ṡ (the fastest from which rest at
+/// the end is reachable, second order) and the fitted ṡ(s).
 #[wasm_bindgen]
 #[derive(Clone, Copy, Debug)]
 pub enum PhaseField {

@@ -1,5 +1,8 @@
 // The worker's answer to a compute (worker.js `compute`): one solved scene, everything the page
-// draws, so that playback needs no wasm call. The page never writes to a bundle: it arrives
+// draws, so that playback needs no wasm call. The core makes it in one call, `Bundle.pack`,
+// whose object literal in rust/wasm/src/pack.rs is the one list of the fields (the worker adds
+// the meshes when they changed, `calls` and `memory`); the typedefs below document it for the
+// page's modules. The page never writes to a bundle: it arrives
 // frozen (freezeBundle, in client.js) and what the page derives from it is a view model
 // (viewModel.js). Record layouts (`frames`, `arm`, `singular`, …) are layout.js's.
 
@@ -63,7 +66,7 @@
  * @property {number[]} stats the core's counters of the solve
  * @property {boolean} hasBvh whether the BVH export applies
  * @property {{solve: number, meshes: number, coarseMeshes: number, getters: number}} calls the
- *   core calls this compute made
+ *   core calls this compute made (`getters`: the reads of the results, one `pack` per handle)
  * @property {number} memory bytes of wasm memory after the compute
  */
 

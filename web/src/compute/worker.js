@@ -12,14 +12,13 @@
 //                 the worker then closes itself, and the page starts a new one (client.js)
 //               | {type: 'alive', name}: sent once the worker holds the Web Lock named after
 //                 itself (self.name), which the browser releases when the worker is gone
-// A compute is ONE core call, `solve`, then getters: the bundle carries everything the page
-// draws, so playback needs no wasm call. Meshes and components are sent only when their key
-// (computed by the core) differs from what the page already draws.
+// A compute is ONE core call, `solve`, then ONE `pack` of its result: the bundle carries
+// everything the page draws, so playback needs no wasm call. Its fields are listed once, in
+// rust/wasm/src/pack.rs. Meshes and components are sent only when their key (computed by the
+// core) differs from what the page already draws.
 import init, {
   Velocurve,
   Sequence,
-  SurfaceId,
-  Method,
   FrameField,
   ArmField,
   SpeedField,
@@ -30,9 +29,6 @@ import init, {
   PhaseField,
   Limit,
 } from '../../pkg/velocurve_wasm.js';
-
-/** Points of the speed curve sent for the editor and plots. */
-const SPEED_POINTS = 401;
 
 /** The buffer layouts, as the core defines them (plain numbers, for the page's modules). */
 const LAYOUT = {
@@ -55,8 +51,8 @@ const state = {
    * "Fastest within limits" or glTF export. */
   extraCore: null,
   /** Calls into the core during the current compute, counted (sent with the bundle): one
-   * `solve`, `meshes` and `coarseMeshes` only when the mesh key changed, and getters of the
-   * results. */
+   * `solve`, `meshes` and `coarseMeshes` only when the mesh key changed, and reads of the
+   * results (`pack`: one per handle). */
   calls: { solve: 0, meshes: 0, coarseMeshes: 0, getters: 0 },
   /** The last solved scene's text and its core bundle, for exports of the scene on screen. */
   last: { sceneJson: null, bundle: null },
@@ -72,11 +68,6 @@ async function extra() {
   }
   return state.extraCore;
 }
-const METHOD_NAMES = {
-  [Method.Exact]: 'exact',
-  [Method.Taylor]: 'taylor',
-  [Method.TaylorProjected]: 'taylor-projected',
-};
 
 /** `obj` with every method call and property read counted in `state.calls` (methods of the handle
  * by name, everything read from a result as a getter). */
@@ -147,100 +138,19 @@ function solve(core, sceneJson) {
   return bundle;
 }
 
-function sequence(b, seq) {
-  const positions = b.positions(seq);
-  const count = positions.length / 3;
-  // Chord length to the next sample: what the eye sees as the spacing of the markers.
-  const chord = new Float64Array(Math.max(count - 1, 0));
-  for (let n = 0; n + 1 < count; n++) {
-    const i = 3 * n;
-    chord[n] = Math.hypot(
-      positions[i + 3] - positions[i],
-      positions[i + 4] - positions[i + 1],
-      positions[i + 5] - positions[i + 2],
-    );
-  }
-  const frames = b.frames(seq);
-  // Per-frame columns the plots read, taken from the frame records.
-  const column = (offset) => {
-    const out = new Float64Array(count);
-    for (let n = 0; n < count; n++) out[n] = frames[n * FrameField.Stride + offset];
-    return out;
-  };
-  return {
-    positions,
-    t: column(FrameField.Time),
-    s: column(FrameField.S),
-    v: column(FrameField.V),
-    vdot: seq === Sequence.Velocity ? column(FrameField.Vdot) : null,
-    residual: column(FrameField.Residual),
-    frames,
-    arm: b.arm(seq),
-    chord,
-  };
-}
-
-/** Solve `sceneJson` and read everything the page draws (the bundle: see bundle.js); the
+/** Solve `sceneJson` and pack everything the page draws (the bundle: see bundle.js); the
  * meshes and the trace only when they differ from what the page draws (`have`).
  * @returns {import('./bundle.js').Bundle} */
 function compute(core, { sceneJson, have }) {
   state.calls = { solve: 0, meshes: 0, coarseMeshes: 0, getters: 0 };
-  const b = solve(core, sceneJson);
-  const meshKey = b.meshKey;
-  let meshes = null;
-  if (have?.meshKey !== meshKey) {
+  const bundle = solve(core, sceneJson).pack(have?.traceKey);
+  if (have?.meshKey !== bundle.meshKey) {
     // The scene's meshes and the coarse ones drawn while the user drags (lib.rs coarseMeshes).
-    const m = core.meshes();
-    const c = core.coarseMeshes();
-    const flat = (h, w) => ({ positions: h.positions(w), normals: h.normals(w), indices: h.indices(w) });
-    meshes = [SurfaceId.G, SurfaceId.Q].map((w) => ({ ...flat(m, w), coarse: flat(c, w) }));
-    m.free();
-    c.free();
+    const fine = core.meshes().pack();
+    const coarse = core.coarseMeshes().pack();
+    bundle.meshes = fine.map((mesh, w) => ({ ...mesh, coarse: coarse[w] }));
   }
-  const traceKey = b.traceKey;
-  let trace = null;
-  if (have?.traceKey !== traceKey) {
-    const points = b.componentPoints();
-    const starts = b.componentStarts();
-    const closed = b.componentClosed();
-    const components = [];
-    for (let i = 0; i + 1 < starts.length; i++)
-      components.push(points.slice(3 * starts[i], 3 * starts[i + 1]));
-    trace = { components, closed: Array.from(closed, (c) => c === 1), active: 0 };
-  }
-  return {
-    scene: b.scene(),
-    count: b.count,
-    length: b.length,
-    method: METHOD_NAMES[b.method],
-    meshKey,
-    meshes,
-    traceKey,
-    trace,
-    velocity: sequence(b, Sequence.Velocity),
-    linear: sequence(b, Sequence.Linear),
-    exact: b.method === Method.Exact ? null : b.exactPositions(),
-    speed: b.speedCurve(SPEED_POINTS),
-    errors: new Float64Array([b.maxResidual, b.maxPositionError, b.maxTimingError]),
-    frameErrors: b.frameErrors(),
-    bounds: b.bounds(),
-    boundsAuto: b.boundsAuto,
-    boundsClipped: b.boundsClipped,
-    singular: b.singularPoints(),
-    arm: b.armConfig(),
-    // Kinematics and violations only for a scene with limits (they cost a pass per sequence).
-    limits: b.hasLimits
-      ? {
-          velocity: b.kinematics(Sequence.Velocity),
-          linear: b.kinematics(Sequence.Linear),
-          violations: b.violations(),
-        }
-      : null,
-    stats: Array.from(b.stats()),
-    hasBvh: true,
-    calls: state.calls,
-    memory: state.wasm.memory.buffer.byteLength,
-  };
+  return Object.assign(bundle, { calls: state.calls, memory: state.wasm.memory.buffer.byteLength });
 }
 
 /** Every ArrayBuffer under `value`, for the transfer list (each once). */
