@@ -7,6 +7,7 @@ import { createClient } from './compute/client.js';
 import { readHash, loadSaved, newestOfTab, sceneText, setStorage } from './scene/storage.js';
 import { presetScene, DEFAULT_PRESET } from './scene/presets.js';
 import { isEmbed } from './teaching/embed.js';
+import { probeEarly } from './render/probe.js';
 
 /** The client's callbacks, set by app/app.js; until then a busy change is picked up by main.js
  * (client.busy) and a restart goes unannounced (the client sends the first scene again). */
@@ -28,7 +29,11 @@ const newest = fromHash?.scene ? newestOfTab() : null;
 const linked = newest ? { scene: newest.scene, view: newest.view ?? fromHash.view } : fromHash;
 client.prefetch(sceneText(linked?.scene ?? saved.scene ?? presetScene(DEFAULT_PRESET)));
 
-import('./app/app.js')
+const app = import('./app/app.js');
+// The renderer string, on a throwaway WebGL context, while app/app.js loads: the render pipeline
+// is chosen from it (render/context.js), and the GPU process's first context is made meanwhile.
+probeEarly();
+app
   .then((m) => m.main({ client, hooks, embed, fromHash, saved, newest, linked }))
   .catch((e) => {
     const el = document.getElementById('error');

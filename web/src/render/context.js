@@ -1,25 +1,9 @@
 // The WebGL renderer the chosen pipeline needs, chosen before it is made: a context's
 // attributes (antialias, preserveDrawingBuffer) are fixed when it is created, so the renderer
-// string is read from a throwaway context first.
+// string is read from a throwaway context first (probe.js).
 import * as THREE from 'three';
 import { chooseMode, askedMode } from './classify.js';
-
-/** The renderer string of this browser's WebGL (UNMASKED_RENDERER_WEBGL, else RENDERER; '' for
- * no WebGL), read on a throwaway context that is lost at once. */
-export function probeRendererString() {
-  const canvas =
-    typeof OffscreenCanvas === 'function' ? new OffscreenCanvas(1, 1) : document.createElement('canvas');
-  const gl = canvas.getContext('webgl2') ?? canvas.getContext('webgl');
-  if (!gl) return '';
-  try {
-    const info = gl.getExtension('WEBGL_debug_renderer_info');
-    return String(
-      (info && gl.getParameter(info.UNMASKED_RENDERER_WEBGL)) || gl.getParameter(gl.RENDERER) || '',
-    );
-  } finally {
-    gl.getExtension('WEBGL_lose_context')?.loseContext();
-  }
-}
+import { rendererString as readRendererString } from './probe.js';
 
 /** The `render` choice leaves the address once read: share links and embed codes are made from
  * the address (ui/exports.js, teaching/embed.js) and should not carry a debugging switch. */
@@ -43,7 +27,7 @@ const OPTIONS = {
  * asks for (`?render=direct|composited`, then removed from it): { renderer, mode,
  * rendererString }. The mode is on the page as `document.body.dataset.render`. */
 export function createRenderer(canvas, { search = location.search } = {}) {
-  const rendererString = probeRendererString();
+  const rendererString = readRendererString();
   const mode = chooseMode(rendererString, search);
   if (askedMode(search)) forgetAsked();
   const renderer = new THREE.WebGLRenderer({ canvas, ...OPTIONS[mode] });
