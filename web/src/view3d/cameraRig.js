@@ -46,6 +46,8 @@ export function createCameraRig(canvas, { onChange, onRest }) {
   // the page instead (a phone's views would otherwise trap it), horizontal drags still orbit.
   canvas.style.touchAction = 'pan-y';
   const state = { refit: null, moving: false };
+  /** The camera before the controls' update of this animation frame (see update). */
+  const atRest = { p: new THREE.Vector3(), q: new THREE.Quaternion() };
   controls.addEventListener('start', () => (state.refit = null));
 
   /** Aim along the default direction at the centre of `arrays` (flat xyz arrays) from the
@@ -107,6 +109,8 @@ export function createCameraRig(canvas, { onChange, onRest }) {
    * camera saved now would not be the one shown later (found by the soak): one update without
    * damping takes the camera where the tail would, at once, and ends it. */
   function update() {
+    atRest.p.copy(camera.position);
+    atRest.q.copy(camera.quaternion);
     if (controls.update()) {
       state.moving = true;
       onChange();
@@ -116,6 +120,13 @@ export function createCameraRig(canvas, { onChange, onRest }) {
       if (controls.update()) onChange();
       controls.enableDamping = true;
       onRest();
+    } else {
+      // At rest, OrbitControls' update still takes the position through spherical coordinates
+      // and back, which moves it in the last digits every frame (unreported: below its change
+      // threshold): the camera saved at rest then differed from the one shown a moment later.
+      // An update that moved nothing leaves the camera exactly as it was.
+      camera.position.copy(atRest.p);
+      camera.quaternion.copy(atRest.q);
     }
     return state.moving;
   }
