@@ -1,6 +1,7 @@
 // The bad-input corpus (tests/fixtures/bad/, shared with the CLI test): each file imported through
-// "Import scene" shows the core's one-line message naming the field in the role="alert" element,
-// and the page keeps the last valid scene (samples unchanged) and the saved state.
+// "Import scene" shows the core's one-line message naming the field next to the button (the
+// import's result, an alert), and the page keeps the last valid scene (samples unchanged) and the
+// saved state.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
@@ -23,22 +24,24 @@ test('every bad scene shows its message and keeps the last valid scene', async (
   assert.ok(saved?.surfaces, 'a valid scene is saved');
   const names = Object.keys(EXPECT).sort();
   assert.ok(names.length >= 40, `only ${names.length} bad scenes`);
-  const alert = page.getByRole('alert');
+  const result = page.locator('#import-result');
   for (const name of names) {
     // Clear the previous message so that each file's own message is awaited.
     await page.evaluate(() => {
-      const el = document.querySelector('[role="alert"]');
-      el.textContent = '';
+      document.getElementById('import-result').textContent = '';
     });
     await importFile(page, path.join(BAD, name));
     const want = EXPECT[name];
     await page
-      .waitForFunction(() => (document.querySelector('[role="alert"]')?.textContent ?? '').length > 0, null, {
-        timeout: 20000,
-      })
+      .waitForFunction(
+        () => /^Not imported/.test(document.getElementById('import-result')?.textContent ?? ''),
+        null,
+        { timeout: 20000 },
+      )
       .catch(() => assert.fail(`${name}: no message was shown`));
     await page.waitForFunction(() => document.body.dataset.busy === 'false');
-    const text = (await alert.textContent()).trim();
+    assert.equal(await result.getAttribute('role'), 'alert', `${name}: the refusal is an alert`);
+    const text = (await result.textContent()).trim();
     assert.ok(text.includes(`${want}`), `${name}: wanted a message naming ${want}, got "${text}"`);
     assert.ok(
       !text.includes('\n') && !/panicked|undefined|NaN|RuntimeError/.test(text),
@@ -68,7 +71,7 @@ test('an over-long share link and an over-large file are refused with the limit 
   fs.writeFileSync(big, `{"pad": "${'x'.repeat(1 << 20)}"}`);
   await importFile(page, big);
   await page.waitForFunction(() =>
-    /limit is 1048576/.test(document.querySelector('[role="alert"]').textContent),
+    /limit is 1048576/.test(document.getElementById('import-result').textContent),
   );
   assert.deepEqual((await pageState(page)).velocity, valid.velocity);
   await page.close();

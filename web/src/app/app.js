@@ -234,16 +234,25 @@ function loadPresetInto(store, parts, name) {
 function wireFeatures(ports, embed) {
   const { store, parts, drawer, events, persist, viewState, applyView, applyDisplay } = ports;
   const current = () => store.state.viewModel;
-  const loadWhole = (scene) => {
+  const loadWhole = (scene, opts) => {
     store.edited();
-    return parts.session.load(scene, { reframe: true });
+    return parts.session.load(scene, { reframe: true, ...opts });
   };
   wireExports({
     session: parts.session,
     client: parts.client,
     current,
     viewState,
-    onImport: (scene) => loadWhole(scene).then(() => parts.panel.setPreset('')),
+    // A refused file is said next to the Import button and changes nothing else: not the
+    // form's messages (quiet), not the preset shown.
+    onImport: (scene) => {
+      const before = store.state.preset;
+      return loadWhole(scene, { quiet: true }).then((res) => {
+        if (res.bundle) parts.panel.setPreset('');
+        else if (!res.stale) store.setPreset(before);
+        return res;
+      });
+    },
   });
   wireTeaching(parts, {
     events,

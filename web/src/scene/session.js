@@ -19,7 +19,7 @@ const MAX_REVERTS = 12;
 
 /**
  * The editing session: the scene part of the application state (draft, valid scene, messages,
- * locks) and its transitions (edit, load, refresh, revert, fail). `ports`: the worker `client`,
+ * locks) and its transitions (edit, load, refresh, revert). `ports`: the worker `client`,
  * the `panel` form it fills, the `alertEl` for the general message, `drawn` (the keys of the
  * mesh and trace the page shows, sent with each request), `onDrawn(bundle, {reframe})`,
  * `onError(res)` and `onRender(draft, opts)` (the fields outside the panel).
@@ -32,7 +32,7 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
     revision: 0,
     fieldErrors: new Map(), // field key → message
     general: '', // the error that belongs to no one field
-    pageMessage: false, // general is the page's own message (fail), not the draft's
+    pageMessage: false, // general is about a whole scene refused (a link, an embedding page), not the draft
     locks: { bounds: false, arm: false },
     lastRevert: false, // how the draft was last sent (an edit, or a whole scene)
     drawnState: null, // {draft, fieldErrors, general, locks} of the scene drawn, for revert()
@@ -55,12 +55,21 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
   }
 
   /** Replace the draft with a whole scene (preset, import, share link, start-up). A draft saved
-   * from editing is loaded with `revert`, so that its bad fields show where they were typed. */
-  function load(scene, { reframe = false, revert = false, keepLocks = false } = {}) {
+   * from editing is loaded with `revert`, so that its bad fields show where they were typed.
+   * With `quiet`, a refusal leaves the form's messages as they were: the caller says it where
+   * the scene came from (an imported file, next to its button). */
+  function load(scene, { reframe = false, revert = false, keepLocks = false, quiet = false } = {}) {
     // Without `revert` the scene is taken or refused as a whole (see submitDraft).
     const whole = revert
       ? null
-      : { draft: state.draft, locks: { ...state.locks }, fieldErrors: state.fieldErrors };
+      : {
+          draft: state.draft,
+          locks: { ...state.locks },
+          fieldErrors: state.fieldErrors,
+          general: state.general,
+          pageMessage: state.pageMessage,
+          quiet,
+        };
     state.draft = scene;
     if (!keepLocks) state.locks.bounds = state.locks.arm = false;
     // Every field shows the new scene, also the one the user was in (a preset chosen while the
@@ -105,14 +114,7 @@ export function createSession({ client, panel, alertEl, drawn, onDrawn, onError,
       saveValid(state.valid);
       if (state.fieldErrors.size) saveDraft(state.draft, state.valid);
     },
-    /** A message of the page itself (an unreadable file): shown as the general error until the
-     * next compute. It is about the file, not the draft: a reload does not bring it back. */
-    fail(message) {
-      state.general = message;
-      state.pageMessage = true;
-      show(state, ui);
-    },
-    /** Whether the general error shown is the page's own (see fail). */
+    /** Whether the general error shown is about a whole scene refused, not the draft. */
     get pageMessage() {
       return state.pageMessage;
     },
@@ -208,15 +210,16 @@ async function submitDraft(
 }
 
 /** A whole scene (a file, a link, an embedding page) refused as a whole: the form goes back to
- * what it showed, with the message. The message is about that scene, not the draft: nothing is
- * saved, so a reload does not bring the refused scene back. */
+ * what it showed, with the message (unless `quiet`: then with its own messages, the caller
+ * shows the refusal). The message is about that scene, not the draft: nothing is saved, so a
+ * reload does not bring the refused scene back. */
 function refuseWhole(state, ui, whole, res) {
   state.draft = whole.draft;
   Object.assign(state.locks, whole.locks);
   state.lastRevert = true;
   state.fieldErrors = whole.fieldErrors;
-  state.general = res.error;
-  state.pageMessage = true;
+  state.general = whole.quiet ? whole.general : res.error;
+  state.pageMessage = whole.quiet ? whole.pageMessage : true;
   if (state.draft) render(state, ui, { whole: true });
   else show(state, ui);
 }

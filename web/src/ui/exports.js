@@ -12,8 +12,18 @@ export function notice(msg) {
   el.hidden = !msg;
 }
 
-/** Wire the file buttons. `current()` is the bundle drawn, `onImport(scene)` loads a scene,
- * `viewState()` the view for share links. */
+/** Say how an import went, next to the Import button: `refused` as an alert (it names the
+ * file and why), else as a status. '' hides it. */
+export function importResult(msg, refused = false) {
+  const el = $('import-result');
+  el.setAttribute('role', refused ? 'alert' : 'status');
+  el.classList.toggle('refused', refused);
+  el.textContent = msg;
+  el.hidden = !msg;
+}
+
+/** Wire the file buttons. `current()` is the view model drawn, `onImport(scene)` loads a scene
+ * (resolving the session's answer), `viewState()` the view for share links. */
 export function wireExports({ session, client, current, onImport, viewState }) {
   $('btn-export').addEventListener('click', () => {
     const v = session.valid;
@@ -22,18 +32,21 @@ export function wireExports({ session, client, current, onImport, viewState }) {
   $('btn-import').addEventListener('click', () => $('file-import').click());
   onFilePicked(
     $('file-import'),
-    (text, name) => {
+    async (text, name) => {
       let scene;
       try {
         scene = JSON.parse(text);
       } catch (e) {
-        session.fail(`scene: invalid JSON in ${name}: ${e.message}`);
+        importResult(`Not imported: ${name}: scene: invalid JSON: ${e.message}`, true);
         return;
       }
-      notice(`Imported ${name}.`);
-      onImport(scene);
+      importResult(`Importing ${name}…`);
+      const res = await onImport(scene);
+      if (res?.stale) return importResult(''); // a newer scene took its place
+      if (res?.error !== undefined) importResult(`Not imported: ${name}: ${res.error}`, true);
+      else importResult(`Imported ${name}.`);
     },
-    (e) => session.fail(`scene: ${e.message}`),
+    (e) => importResult(`Not imported: scene: ${e.message}`, true),
   );
   async function exportText(type, name, mime, extra) {
     if (!current()) return;
