@@ -7,6 +7,7 @@
 // method "three.js arc table" (arcTable.js): the scene's method stays exact and
 // onPageMethod(name) keeps the choice in the view.
 import { numberOrText } from '../scene/fields.js';
+import { usedParams } from '../scene/paramUse.js';
 import { formatError, formatField } from '../base/format.js';
 import { createParamList } from './params.js';
 
@@ -153,7 +154,7 @@ export function createPanel(root, { onEdit, onPreset, onLock, onFit, onPageMetho
     reverse.checked = Boolean(d.reverse);
     const m = d.method ?? 'exact';
     method.value = state.pageMethod && m === 'exact' ? state.pageMethod : m;
-    renderParams(d.params ?? {}, active);
+    renderParams(d.params ?? {}, active, usedParams(d));
     if (active !== startIn) {
       startIn.value = Array.isArray(d.start) ? d.start.map(formatField).join(', ') : String(d.start ?? '');
     }

@@ -1,6 +1,8 @@
 // The scene's named parameters in the panel: one row per parameter (a slider around its value,
-// its number, a remove button and its error line), and the name field with Add. Every edit
-// calls onEdit(change, {curve: true}): a parameter changes the curve.
+// its number, a remove button, its error line and its "unused" line), and the name field with
+// Add. Every edit calls onEdit(change, {curve: true}): a parameter changes the curve. A
+// parameter that neither g nor q names (scene/paramUse.js) says so on its row, and its remove
+// button then reads "Remove": it changes nothing and would only travel with the scene file.
 import { numberOrText } from '../scene/fields.js';
 import { formatField } from '../base/format.js';
 
@@ -13,7 +15,8 @@ function rangeFor(v) {
   return [v - w, v + w];
 }
 
-/** The elements of parameter `name`'s row: label, slider, number, remove button, error line. */
+/** The elements of parameter `name`'s row: label, slider, number, remove button, error line,
+ * unused line. */
 function rowElements(name) {
   const row = document.createElement('div');
   row.className = 'param';
@@ -39,17 +42,30 @@ function rowElements(name) {
   err.id = `err-${key}`;
   err.dataset.for = key;
   err.hidden = true;
+  const unused = document.createElement('p');
+  unused.className = 'param-unused';
+  unused.id = `unused-${key}`;
+  unused.textContent = 'unused: in neither g nor q';
+  unused.hidden = true;
   for (const el of [range, number]) {
     el.dataset.field = key;
-    el.setAttribute('aria-describedby', err.id);
+    el.setAttribute('aria-describedby', `${err.id} ${unused.id}`);
   }
-  row.append(label, range, number, del, err);
-  return { row, range, number, del };
+  del.setAttribute('aria-describedby', unused.id);
+  row.append(label, range, number, del, err, unused);
+  return { row, range, number, del, unused };
+}
+
+/** Show row `r` as used by g or q, or as unused (its note shown, its button reading Remove). */
+function showUse(r, used) {
+  r.unused.hidden = used;
+  r.row.classList.toggle('unused', !used);
+  r.del.textContent = used ? '×' : 'Remove';
 }
 
 /** Parameter `name`'s row, wired: the slider and the number follow each other. */
 function paramRow(name, value, onEdit) {
-  const { row, range, number, del } = rowElements(name);
+  const { row, range, number, del, unused } = rowElements(name);
   const setRange = (v) => {
     const [lo, hi] = rangeFor(v);
     range.min = String(lo);
@@ -78,13 +94,14 @@ function paramRow(name, value, onEdit) {
       d.params = p;
     }, CURVE),
   );
-  return { row, range, number, setRange };
+  return { row, range, number, del, unused, setRange };
 }
 
 /** The parameter list in `list`, the name field `newName` and its Add button. Returns
- * `render(params, active)`, which shows the draft's parameters (not in the field `active`). */
+ * `render(params, active, used)`, which shows the draft's parameters (not in the field
+ * `active`), each marked unused unless its name is in the Set `used`. */
 export function createParamList(list, newName, addBtn, onEdit) {
-  const rows = new Map(); // name → {row, range, number, setRange}
+  const rows = new Map(); // name → {row, range, number, del, unused, setRange}
 
   function addParam() {
     const name = newName.value.trim();
@@ -106,7 +123,7 @@ export function createParamList(list, newName, addBtn, onEdit) {
     }
   });
 
-  return function render(params, active) {
+  return function render(params, active, used) {
     for (const [name, r] of rows) {
       if (!(name in params)) {
         r.row.remove();
@@ -123,6 +140,7 @@ export function createParamList(list, newName, addBtn, onEdit) {
         if (typeof value === 'number') r.setRange(value);
         r.number.value = formatField(value);
       }
+      showUse(r, used.has(name));
     }
     list.classList.toggle('empty', rows.size === 0);
   };
