@@ -109,10 +109,12 @@ test('a refused import keeps the messages of the fields typed before it, paramet
   await editAndWait(page, () => r.fill('abc'));
   const before = await fieldState(page, r, 'params.r');
   assert.match(before.message, /^params\.r: expected a number/);
-  const alertBefore = await page.getByRole('alert').textContent();
+  const alertBefore = await page.locator('#error').textContent();
   await editAndWait(page, () => importFile(page, path.join(BAD, 'surfaces-not-object.json')));
-  const alert = await page.getByRole('alert').textContent();
-  assert.match(alert, /surfaces/, 'the file is refused with its message');
+  // The refusal is said next to the Import button (issue 31: it used to join the form's alert).
+  const refusal = await page.locator('#import-result').textContent();
+  assert.match(refusal, /surfaces/, 'the file is refused with its message');
+  const alert = await page.locator('#error').textContent();
   assert.ok(alert.includes(alertBefore.trim()), `the alert still lists the field's message: ${alert}`);
   assert.deepEqual(await fieldState(page, r, 'params.r'), before, 'the parameter keeps its message');
   assert.equal(await r.inputValue(), 'abc', 'and its text');

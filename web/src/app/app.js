@@ -273,6 +273,7 @@ function wireFeatures(ports, embed) {
     client: parts.client,
     timeline: parts.timeline,
     editor: parts.editor,
+    plots: parts.plots,
     current: current(),
     preset: store.state.preset,
     viewState,

@@ -54,6 +54,13 @@ export function installDebugView(get) {
           linkPending: get().linkPending(),
         };
       },
+      /** The plots' layout (plots.js debug: each legend's box and the pixels of the series
+       * drawn) and the speed editor's caption, only when the page was opened with test hooks. */
+      get plots() {
+        if (!globalThis.__velocurveTestHooks) return null;
+        const { plots, editor } = get();
+        return { plots: plots.debug(), caption: editor.captionBox() };
+      },
       /** Fault injection (client.js), only when the page was opened with test hooks. */
       get faults() {
         return get().client.faults;

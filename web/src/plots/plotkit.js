@@ -3,6 +3,13 @@
 // PLOT_COLORS is the theme's (theme.js sets it); figures.js writes the same plots as SVG with
 // ticks/frameOf.
 import { formatTick } from '../base/format.js';
+import { legendLayout, ITEM_GAP } from './legendLayout.js';
+
+/** The fonts of a plot's title and of its labels and legend. */
+export const TITLE_FONT = '600 10.5px system-ui, sans-serif';
+export const TEXT_FONT = '10px system-ui, sans-serif';
+/** The height of one legend line below the title. */
+const LEGEND_LINE = 12;
 
 export const PLOT_COLORS = {
   grid: 'rgba(255,255,255,0.08)',
@@ -156,6 +163,26 @@ export function frameOf(rect, x0, x1, y0, y1) {
   };
 }
 
+/** A plot frame (frameOf) in `rect` whose header holds `title` and the legend `items`
+ * ([[label, color], ...], drawn by drawLegend): when the legend does not fit beside the title,
+ * its lines go between the title and the plot, which starts that much lower (legendLayout).
+ * Nothing of the legend then lies over the plot. */
+export function legendFrame(ctx, rect, title, items, x0, x1, y0, y1) {
+  ctx.save();
+  ctx.font = TITLE_FONT;
+  const titleWidth = ctx.measureText(title).width;
+  ctx.font = TEXT_FONT;
+  const widths = items.map(([label]) => ctx.measureText(label).width);
+  ctx.restore();
+  const layout = legendLayout(titleWidth, widths, rect.w);
+  const below = layout.beside ? 0 : layout.rows.length * LEGEND_LINE;
+  const top = rect.y;
+  const f = frameOf({ ...rect, y: rect.y + below, h: rect.h - below }, x0, x1, y0, y1);
+  f.titleY = top; // the title's baseline is 2 px above this
+  f.legend = { items, widths, layout, top };
+  return f;
+}
+
 /** Grid, axes, tick labels and a title for plot frame `f`. */
 export function drawAxes(ctx, f, { title = '', xLabel = '' } = {}) {
   const { rect } = f;
@@ -190,8 +217,8 @@ export function drawAxes(ctx, f, { title = '', xLabel = '' } = {}) {
   ctx.textAlign = 'left';
   ctx.textBaseline = 'bottom';
   ctx.fillStyle = PLOT_COLORS.curve;
-  ctx.font = '600 10.5px system-ui, sans-serif';
-  if (title) ctx.fillText(title, rect.x, rect.y - 2);
+  ctx.font = TITLE_FONT;
+  if (title) ctx.fillText(title, rect.x, (f.titleY ?? rect.y) - 2);
   f.titleRight = rect.x + (title ? ctx.measureText(title).width : 0);
   ctx.font = '10px system-ui, sans-serif';
   ctx.fillStyle = PLOT_COLORS.text;
@@ -293,11 +320,18 @@ export function drawCursor(ctx, f, x) {
   ctx.stroke();
 }
 
-/** A legend above the plot's right edge: [[label, color], ...]; when that would run into the
- * title (a narrow plot), stacked inside the plot's top-right corner on a dark backing. */
+/** The legend of plot frame `f`: [[label, color], ...]. A frame made by legendFrame has it
+ * laid out: on the title's line, right-aligned, or on lines of its own between the title and
+ * the plot (`f.legendBox` is then the box it covers, for tests). Any other frame: above the
+ * plot's right edge, or when that would run into the title, stacked inside the plot's
+ * top-right corner on a dark backing. */
 export function drawLegend(ctx, f, items) {
+  if (f.legend) {
+    drawLaidOutLegend(ctx, f);
+    return;
+  }
   ctx.save();
-  ctx.font = '10px system-ui, sans-serif';
+  ctx.font = TEXT_FONT;
   ctx.textAlign = 'right';
   const widths = items.map(([label]) => ctx.measureText(label).width);
   const total = widths.reduce((a, w) => a + w + 10, -10);
@@ -321,4 +355,31 @@ export function drawLegend(ctx, f, items) {
     });
   }
   ctx.restore();
+}
+
+/** drawLegend for a frame laid out by legendFrame: each line right-aligned at the plot's right
+ * edge, its text bottom 2 px above the line below (the title's line: on it). */
+function drawLaidOutLegend(ctx, f) {
+  const { items, widths, layout, top } = f.legend;
+  ctx.save();
+  ctx.font = TEXT_FONT;
+  ctx.textAlign = 'right';
+  ctx.textBaseline = 'bottom';
+  const right = f.rect.x + f.rect.w;
+  const box = { x: right, y: Infinity, w: 0, h: 0, bottom: -Infinity };
+  layout.rows.forEach((row, r) => {
+    const base = (layout.beside ? top : top + LEGEND_LINE * (r + 1)) - 2;
+    let x = right;
+    for (let k = row.length - 1; k >= 0; k--) {
+      const i = row[k];
+      ctx.fillStyle = items[i][1];
+      ctx.fillText(items[i][0], x, base);
+      x -= widths[i] + ITEM_GAP;
+    }
+    box.x = Math.min(box.x, x + ITEM_GAP);
+    box.y = Math.min(box.y, base - LEGEND_LINE + 2);
+    box.bottom = Math.max(box.bottom, base);
+  });
+  ctx.restore();
+  f.legendBox = { x: box.x, y: box.y, w: right - box.x, h: box.bottom - box.y };
 }

@@ -4,7 +4,7 @@
 // steps for linear interpolation, steps that follow v·T for velocity interpolation).
 import {
   createLayeredCanvas,
-  frameOf,
+  legendFrame,
   drawAxes,
   drawLegend,
   strokeSeries,
@@ -72,7 +72,11 @@ function paintSpeed(ctx, w, h, data) {
   let vmax = Math.abs(length / duration);
   const S = layout.speed;
   for (let i = S.V; i < speed.length; i += S.Stride) vmax = Math.max(vmax, speed[i]);
-  const f = frameOf(rectOf(w, h), 0, duration, 0, vmax > 0 ? vmax * 1.15 : 1);
+  const legend = [
+    ['● linear: L / duration', PLOT_COLORS.linear],
+    ['● velocity v(tₙ)', PLOT_COLORS.velocity],
+  ];
+  const f = legendFrame(ctx, rectOf(w, h), 'v(t)', legend, 0, duration, 0, vmax > 0 ? vmax * 1.15 : 1);
   drawAxes(ctx, f, { title: 'v(t)', xLabel: 't [s]' });
   strokeSeries(ctx, f, speed, S.Stride, S.T, S.V, PLOT_COLORS.curve, 1.5);
   const vl = Math.abs(length) / duration;
@@ -86,10 +90,13 @@ function paintSpeed(ctx, w, h, data) {
   ctx.restore();
   drawDots(ctx, f, tL, data.vLin, PLOT_COLORS.linear, 1.6);
   drawDots(ctx, f, tV, vV, PLOT_COLORS.velocity, 2);
-  drawLegend(ctx, f, [
-    ['● linear: L / duration', PLOT_COLORS.linear],
-    ['● velocity v(tₙ)', PLOT_COLORS.velocity],
-  ]);
+  drawLegend(ctx, f, legend);
+  f.series = [
+    { n: speed.length / S.Stride, X: speed, xo: S.T, xs: S.Stride, Y: speed, yo: S.V, ys: S.Stride },
+    { n: 2, X: [0, duration], xo: 0, xs: 1, Y: [vl, vl], yo: 0, ys: 1 },
+    { n: tL.length, X: tL, xo: 0, xs: 1, Y: data.vLin, yo: 0, ys: 1 },
+    { n: tV.length, X: tV, xo: 0, xs: 1, Y: vV, yo: 0, ys: 1 },
+  ];
   return f;
 }
 
@@ -113,7 +120,11 @@ function strokePath(ctx, color, trace, clip = null) {
 /** Δs per frame of both sequences, as steps (frame i's Δs from tᵢ to tᵢ₊₁). */
 function paintChords(ctx, w, h, data) {
   const { chordV, chordL, tV, duration, chordMax: m } = data;
-  const f = frameOf(rectOf(w, h), 0, duration, 0, m > 0 ? m * 1.2 : 1);
+  const legend = [
+    ['— linear', PLOT_COLORS.linear],
+    ['— velocity', PLOT_COLORS.velocity],
+  ];
+  const f = legendFrame(ctx, rectOf(w, h), 'Δs per frame', legend, 0, duration, 0, m > 0 ? m * 1.2 : 1);
   drawAxes(ctx, f, { title: 'Δs per frame', xLabel: 't [s]' });
   for (const [c, color] of [
     [chordL, PLOT_COLORS.linear],
@@ -133,10 +144,8 @@ function paintChords(ctx, w, h, data) {
       }
     });
   }
-  drawLegend(ctx, f, [
-    ['— linear', PLOT_COLORS.linear],
-    ['— velocity', PLOT_COLORS.velocity],
-  ]);
+  drawLegend(ctx, f, legend);
+  f.series = [chordL, chordV].map((c) => ({ n: c.length, X: tV, xo: 0, xs: 1, Y: c, yo: 0, ys: 1 }));
   return f;
 }
 
@@ -158,23 +167,27 @@ function paintErrors(ctx, w, h, data) {
   if (!(hi >= lo)) [lo, hi] = [-16, -15];
   lo = Math.floor(Math.max(lo, hi - 14));
   hi = Math.ceil(hi + 0.1);
-  const f = frameOf(rectOf(w, h), 0, duration, lo, hi);
+  const legend = [
+    ['— position', PLOT_COLORS.velocity],
+    ['— timing', PLOT_COLORS.curve],
+  ];
+  const f = legendFrame(ctx, rectOf(w, h), 'log₁₀ error vs exact', legend, 0, duration, lo, hi);
   drawAxes(ctx, f, { title: 'log₁₀ error vs exact', xLabel: 't [s]' });
   const series = (a) => {
     const out = new Float64Array(a.length);
     for (let i = 0; i < a.length; i++) out[i] = a[i] > lo ? a[i] : lo;
     return out;
   };
+  f.series = [];
   for (const [a, color] of [
     [logP, PLOT_COLORS.velocity],
     [logS, PLOT_COLORS.curve],
   ]) {
-    strokePath(ctx, color, () => polyline(ctx, f, a.length, errT, 0, 1, series(a), 0, 1), f.rect);
+    const y = series(a);
+    strokePath(ctx, color, () => polyline(ctx, f, a.length, errT, 0, 1, y, 0, 1), f.rect);
+    f.series.push({ n: a.length, X: errT, xo: 0, xs: 1, Y: y, yo: 0, ys: 1 });
   }
-  drawLegend(ctx, f, [
-    ['— position', PLOT_COLORS.velocity],
-    ['— timing', PLOT_COLORS.curve],
-  ]);
+  drawLegend(ctx, f, legend);
   return f;
 }
 
@@ -225,5 +238,31 @@ export function createPlots(canvasV, canvasDs, canvasErr) {
     if (state.data?.errT) plotE.present();
   }
 
-  return { setData, dataStages, setTime };
+  /** For tests: per plot shown, its canvas's CSS size, its legend's box and the pixel
+   * positions of the points of every series it draws (in canvas CSS px). */
+  function debug() {
+    return [
+      ['v', canvasV, plotV],
+      ['ds', canvasDs, plotD],
+      ['err', canvasErr, plotE],
+    ]
+      .filter(([, canvas, p]) => p.frame && !canvas.closest('figure').hidden)
+      .map(([name, canvas, p]) => ({
+        name,
+        width: canvas.clientWidth,
+        height: canvas.clientHeight,
+        legend: p.frame.legendBox ?? null,
+        points: seriesPixels(p.frame),
+      }));
+  }
+
+  return { setData, dataStages, setTime, debug };
+}
+
+/** The pixel positions [x, y] of the points of each series plot frame `f` records. */
+function seriesPixels(f) {
+  const out = [];
+  for (const { n, X, xo, xs, Y, yo, ys } of f.series ?? [])
+    for (let i = 0; i < n; i++) out.push([f.px(X[xo + i * xs]), f.py(Y[yo + i * ys])]);
+  return out;
 }

@@ -11,17 +11,23 @@ import {
   strokeSeries,
   drawCursor,
   PLOT_COLORS,
+  TITLE_FONT,
 } from '../plots/plotkit.js';
+import { wrapText } from '../plots/legendLayout.js';
 import { layout as bufferLayout } from '../compute/layout.js';
 import { formatField } from '../base/format.js';
 import * as knots from './knotModel.js';
 
+/** The plots' left margin (the v and s tick labels) and the height of a caption line. */
+const LEFT = 38;
+const CAPTION_LINE = 12;
+
 /** The v(t) frame (`fv`) and the s(t) frame beneath it (`fs`) on a w × h px canvas, over the
- * plotted ranges `view` (knotModel.viewOf). */
-function framesOf(w, h, { tRange, vMax, sMin, sMax }) {
-  const left = 38;
+ * plotted ranges `view` (knotModel.viewOf), with `captionLines` lines of caption above v(t). */
+function framesOf(w, h, { tRange, vMax, sMin, sMax }, captionLines = 1) {
+  const left = LEFT;
   const right = 10;
-  const top = 16;
+  const top = 16 + CAPTION_LINE * (captionLines - 1);
   const gap = 32;
   const bottom = 16;
   const vh = Math.max(40, Math.round((h - top - gap - bottom) * 0.64));
@@ -36,11 +42,47 @@ function framesOf(w, h, { tRange, vMax, sMin, sMax }) {
   return { fv, fs };
 }
 
+/** The v(t) caption (the canvas's aria-label says it too), as the pieces it wraps between
+ * first (a '·' stays with the piece before it). */
+const CAPTION = ['v(t): drag a knot ·', 'click to add ·', 'double-click or Delete removes'];
+
+/** The lines of the v(t) caption on a canvas `w` px wide (plotkit's title font): broken
+ * between its pieces, and a piece wider than the room between its words. */
+function captionLines(ctx, w) {
+  ctx.save();
+  ctx.font = TITLE_FONT;
+  const widthOf = (t) => ctx.measureText(t).width;
+  const room = w - LEFT - 2;
+  const lines = wrapText(CAPTION, ' ', widthOf, room).flatMap((line) =>
+    widthOf(line) <= room ? [line] : wrapText(line.split(' '), ' ', widthOf, room),
+  );
+  ctx.restore();
+  return lines;
+}
+
+/** The caption's lines above v(t) plot rectangle `rect`, the last where drawAxes puts a
+ * title; `st.captionRight` is where the widest ends (for tests). */
+function drawCaption(ctx, st, rect) {
+  ctx.save();
+  ctx.font = TITLE_FONT;
+  ctx.fillStyle = PLOT_COLORS.curve;
+  ctx.textAlign = 'left';
+  ctx.textBaseline = 'bottom';
+  const n = st.caption.length;
+  st.captionRight = rect.x;
+  st.caption.forEach((line, k) => {
+    ctx.fillText(line, rect.x, rect.y - 2 - CAPTION_LINE * (n - 1 - k));
+    st.captionRight = Math.max(st.captionRight, rect.x + ctx.measureText(line).width);
+  });
+  ctx.restore();
+}
+
 /** Paint the editor's state `st` (the curve, the knots, s(t)) into frames `st.frames`. */
 function paint(ctx, st) {
   const { fv, fs } = st.frames;
   const L = bufferLayout.speed;
-  drawAxes(ctx, fv, { title: 'v(t): drag a knot · click to add · double-click or Delete removes' });
+  drawAxes(ctx, fv);
+  drawCaption(ctx, st, fv.rect);
   strokeSeries(ctx, fv, st.curve, L.Stride, L.T, L.V, PLOT_COLORS.velocity, 2);
   ctx.save();
   const { selected } = st.model;
@@ -206,9 +248,12 @@ export function createSpeedEditor(root, { onChange }) {
     frames: null, // {fv, fs}: the plot frames for the canvas size and `view`
     drag: null, // {index}: the knot being dragged
     cursorT: 0,
+    caption: [CAPTION.join(' ')], // the v(t) caption's lines (captionLines)
+    captionRight: 0, // where its widest line ends
   };
   const plot = createLayeredCanvas(canvas, (ctx, w, h) => {
-    state.frames = framesOf(w, h, state.view);
+    state.caption = captionLines(ctx, w);
+    state.frames = framesOf(w, h, state.view, state.caption.length);
     paint(ctx, state);
   });
   plot.overlay = (ctx) => {
@@ -226,7 +271,7 @@ export function createSpeedEditor(root, { onChange }) {
      * frame: plotkit.js; a pointer or a test may come before). */
     fresh() {
       const { w, h } = plot.size;
-      state.frames = framesOf(w, h, state.view);
+      state.frames = framesOf(w, h, state.view, state.caption.length);
     },
     /** Take model `m`: 'select' shows the selection; 'edit' and 'remove' (which also ends a
      * drag) re-range, show and emit the profile. */
@@ -274,5 +319,11 @@ export function createSpeedEditor(root, { onChange }) {
     return state.model.knots.map((k) => [r.left + state.frames.fv.px(k.t), r.top + state.frames.fv.py(k.v)]);
   }
 
-  return { setProfile, setCurve, setTime, knotClientPositions };
+  /** For tests: the caption drawn (its lines joined by newlines), where its widest line ends
+   * and the canvas's width (CSS px). */
+  function captionBox() {
+    return { text: state.caption.join('\n'), right: state.captionRight, width: plot.size.w };
+  }
+
+  return { setProfile, setCurve, setTime, knotClientPositions, captionBox };
 }
