@@ -2,6 +2,25 @@
 // draft, positions, frame, view, counted calls …), summary (the cheap part, for the soak),
 // bundleStrings(), project(), and the fault hooks of client.js. Nothing in the page reads it.
 import * as THREE from 'three';
+import { layout } from '../compute/layout.js';
+
+/** The bundle's limit violations as [{sequence, limit, first, last}] (null without limits). */
+function violationsOf(current) {
+  const L = current?.limits;
+  if (!L) return null;
+  const V = layout.violation;
+  const out = [];
+  for (let i = 0; i + V.Stride <= L.violations.length; i += V.Stride) {
+    const row = (k) => L.violations[i + V[k]];
+    out.push({
+      sequence: row('Sequence'),
+      limit: row('Limit'),
+      first: row('FirstFrame'),
+      last: row('LastFrame'),
+    });
+  }
+  return out;
+}
 
 /** Install window.__velocurve over the page's parts; `get()` returns the live ones. */
 export function installDebugView(get) {
@@ -26,6 +45,7 @@ export function installDebugView(get) {
             velocity: current?.velocity.arm ? Array.from(current.velocity.arm) : [],
           },
           hasBvh: Boolean(current?.hasBvh),
+          violations: violationsOf(current),
           calls: current?.calls ? { ...current.calls } : null,
           stats: current?.stats ? [...current.stats] : null,
         };

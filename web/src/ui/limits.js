@@ -246,14 +246,50 @@ function createPhasePlot(canvas) {
   };
 }
 
-/** The timeline's strip of violating stretches: one span per run of frames over a limit. */
+/** The timeline's strip of violating stretches: one span per run of frames over a limit, in
+ * the track (see createStrip), from frame a's position to frame b's, 2 px wider so that a single
+ * frame shows too. */
 function stripSpans(bad, count) {
+  const at = (n) => (100 * n) / Math.max(count - 1, 1);
   return runs(bad).map(([a, b]) => {
     const span = document.createElement('span');
-    span.style.left = `${(100 * a) / Math.max(count - 1, 1)}%`;
-    span.style.width = `${Math.max((100 * (b - a + 1)) / Math.max(count - 1, 1), 0.4)}%`;
+    span.style.left = `calc(${at(a)}% - 1px)`;
+    span.style.width = `calc(${at(b) - at(a)}% + 2px)`;
     return span;
   });
+}
+
+/** The strip `strip` under the frame slider `slider`: a track laid over the timeline (the
+ * slider's positioned parent) from the thumb's centre at frame 0 to its centre at the last frame,
+ * just below the slider, kept there by a ResizeObserver on the slider and the timeline (a resize
+ * or a wrap of the timeline moves the slider). The thumb's width is the slider's `--thumb`
+ * (style.css draws the thumb at that width), so that no browser default is guessed.
+ * Returns show(spans). */
+function createStrip(strip, slider) {
+  const track = document.createElement('div');
+  track.className = 'tl-track';
+  strip.replaceChildren(track);
+  function place() {
+    const parent = slider.offsetParent;
+    if (!parent) return;
+    const cs = getComputedStyle(slider);
+    const thumb = parseFloat(cs.getPropertyValue('--thumb')) || 0;
+    const padL = parseFloat(cs.paddingLeft) || 0;
+    const padR = parseFloat(cs.paddingRight) || 0;
+    const r = slider.getBoundingClientRect();
+    const p = parent.getBoundingClientRect();
+    const left = r.left - p.left - parent.clientLeft + slider.clientLeft + padL + thumb / 2;
+    track.style.left = `${left}px`;
+    track.style.width = `${Math.max(slider.clientWidth - padL - padR - thumb, 0)}px`;
+    track.style.top = `${r.bottom - p.top - parent.clientTop}px`;
+  }
+  const observer = new ResizeObserver(place);
+  observer.observe(slider);
+  if (slider.parentElement) observer.observe(slider.parentElement);
+  return function show(spans) {
+    track.replaceChildren(...spans);
+    place();
+  };
 }
 
 /** The limits section in `root`; `fit(length)` asks the worker for the fastest profile. */
@@ -263,7 +299,10 @@ export function createLimits(root, { onEdit, fit }) {
   const lengthIn = root.querySelector('#fit-length');
   const kinFig = root.querySelector('#kin-graph');
   const phaseFig = root.querySelector('#phase-graph');
-  const strip = document.getElementById('tl-violations');
+  const showStrip = createStrip(
+    document.getElementById('tl-violations'),
+    document.querySelector('#timeline [data-tl=slider]'),
+  );
   const render = createLimitInputs([...root.querySelectorAll('[data-limit]')], onEdit);
   const kin = createKinematicsPlot(root.querySelector('#plot-kin'));
   const showPhase = createPhasePlot(root.querySelector('#plot-phase'));
@@ -275,7 +314,7 @@ export function createLimits(root, { onEdit, fit }) {
     if (!L) {
       kin.show(null);
       summary.textContent = '';
-      strip.replaceChildren();
+      showStrip([]);
       return;
     }
     const lim = draft.limits && typeof draft.limits === 'object' ? draft.limits : {};
@@ -283,7 +322,7 @@ export function createLimits(root, { onEdit, fit }) {
     const series = seriesOf(L, lim, bundle.count);
     kin.show({ t: bundle.velocity.t, series, bad, duration: bundle.scene.duration });
     summary.textContent = summaryOf(L);
-    strip.replaceChildren(...stripSpans(bad, bundle.count));
+    showStrip(stripSpans(bad, bundle.count));
   }
 
   root.querySelector('#btn-fastest').addEventListener('click', async () => {
